@@ -1,0 +1,70 @@
+#pragma once
+// Test helper: a real JACK client (libjack) with one output port that plays a recording once,
+// when asked, then silence. Device tests connect it to the capture ports of the runtime's
+// audio sources on the JACK dummy server (see jack_server.h) to feed them a known signal.
+#include <jack/jack.h>
+
+#include <atomic>
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace jali::test {
+
+class JackPlayer {
+ public:
+  explicit JackPlayer(std::vector<float> samples) : samples_(std::move(samples)) {
+    jack_status_t status{};
+    client_ = jack_client_open("jali_test_player", JackNoStartServer, &status);
+    if (client_ == nullptr) return;
+    port_ = jack_port_register(client_, "out", JACK_DEFAULT_AUDIO_TYPE, JackPortIsOutput, 0);
+    jack_set_process_callback(client_, &JackPlayer::process, this);
+    ok_ = port_ != nullptr && jack_activate(client_) == 0;
+  }
+  ~JackPlayer() {
+    if (client_ != nullptr) {
+      jack_deactivate(client_);
+      jack_client_close(client_);
+    }
+  }
+  JackPlayer(const JackPlayer&) = delete;
+  JackPlayer& operator=(const JackPlayer&) = delete;
+
+  bool ok() const { return ok_; }
+  int rate() const { return static_cast<int>(jack_get_sample_rate(client_)); }
+
+  // Connects our output to every audio input port whose name starts with `client_prefix`.
+  int connect_to(const std::string& client_prefix) {
+    const char** ports = jack_get_ports(client_, ("^" + client_prefix).c_str(), JACK_DEFAULT_AUDIO_TYPE,
+                                        JackPortIsInput);
+    int n = 0;
+    for (const char** p = ports; p != nullptr && *p != nullptr; ++p)
+      if (jack_connect(client_, jack_port_name(port_), *p) == 0) ++n;
+    if (ports != nullptr) jack_free(ports);
+    return n;
+  }
+  void play() { playing_.store(true, std::memory_order_release); }
+  bool done() const { return position_.load(std::memory_order_acquire) >= samples_.size(); }
+
+ private:
+  static int process(jack_nframes_t frames, void* self_ptr) {
+    auto* self = static_cast<JackPlayer*>(self_ptr);
+    auto* out = static_cast<float*>(jack_port_get_buffer(self->port_, frames));
+    std::size_t pos = self->position_.load(std::memory_order_relaxed);
+    const bool playing = self->playing_.load(std::memory_order_acquire);
+    for (jack_nframes_t i = 0; i < frames; ++i)
+      out[i] = playing && pos < self->samples_.size() ? self->samples_[pos++] : 0.0f;
+    self->position_.store(pos, std::memory_order_release);
+    return 0;
+  }
+
+  std::vector<float> samples_;
+  jack_client_t* client_ = nullptr;
+  jack_port_t* port_ = nullptr;
+  bool ok_ = false;
+  std::atomic<bool> playing_{false};
+  std::atomic<std::size_t> position_{0};
+};
+
+}  // namespace jali::test
