@@ -40,6 +40,7 @@ nlohmann::json to_json(const BenchResult& r) {
   j["wall_seconds"] = r.wall_seconds;
   j["cpu_percent"] = r.cpu_percent;
   j["realtime_factor"] = r.realtime_factor;
+  j["cpu_realtime_factor"] = r.cpu_realtime_factor;
   j["peak_rss_mb"] = r.peak_rss_mb;
   j["memory_per_stream_kb"] = r.memory_per_stream_kb;
   j["settings"] = {{"seconds", s.seconds}, {"latency_ms", s.latency_ms}, {"fps", s.fps}, {"rate", s.rate},
@@ -73,7 +74,8 @@ std::string format_table(const BenchResult& r) {
            static_cast<double>(r.datagrams_received));
   o += fmt("  audio %.1f s in %.2f s wall; CPU %.0f %% of a core; real-time factor %.1fx per core", r.audio_seconds,
            r.wall_seconds, r.cpu_percent, r.realtime_factor);
-  o += s.realtime ? " (paced: not a throughput figure)\n" : "\n";
+  o += s.realtime ? " (paced: not a throughput figure)\n"
+                  : fmt("; %.1fx per CPU second (all threads)\n", r.cpu_realtime_factor);
   o += fmt("  peak RSS %.1f MB, %.1f kB per stream\n", r.peak_rss_mb, r.memory_per_stream_kb);
   return o;
 }
@@ -112,7 +114,8 @@ std::string format_compare(const nlohmann::json& cur, const nlohmann::json& base
       {"receiver_latency_ms", "p50", false}, {"receiver_latency_ms", "p99", false},
       {"receiver_latency_ms", "p999", false}, {"receiver_latency_ms", "max", false},
       {nullptr, "deadline_misses", false}, {nullptr, "drops", false}, {nullptr, "cpu_percent", false},
-      {nullptr, "realtime_factor", true}, {nullptr, "peak_rss_mb", false}, {nullptr, "memory_per_stream_kb", false}};
+      {nullptr, "realtime_factor", true},
+      {nullptr, "cpu_realtime_factor", true}, {nullptr, "peak_rss_mb", false}, {nullptr, "memory_per_stream_kb", false}};
   auto get = [](const nlohmann::json& j, const Item& it, double& v) {
     const nlohmann::json* p = &j;
     if (it.group != nullptr) {

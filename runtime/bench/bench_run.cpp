@@ -61,6 +61,9 @@ std::vector<std::uint64_t> release_samples(const BenchMaterial& m, double lag_se
   return r;
 }
 
+// --max: audio the feeder may queue per stream ahead of its worker (the ring holds 1 s).
+constexpr double kMaxModeAheadSeconds = 0.25;
+
 void validate(const BenchSettings& s) {
   if (s.streams < 1) throw InputError("--streams must be >= 1");
   if (s.workers < 1) throw InputError("--workers must be >= 1");
@@ -167,6 +170,10 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   engine::ReplayConfig rc;
   rc.realtime = s.realtime;
   rc.block_frames = s.block;
+  // --max measures throughput: let the feeder run up to a quarter second ahead of each
+  // stream's worker, so one doorbell hands over ~47 blocks instead of ~4 and the figure is the
+  // pipeline's cost, not a thread ping-pong per 20 ms (the 1 s ring holds it).
+  if (!s.realtime) rc.max_ahead_seconds = kMaxModeAheadSeconds;
   engine::ReplayFeeder feeder(std::move(replay), rc);
 
   const double cpu0 = cpu_seconds_now();
@@ -199,6 +206,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   const double used = std::min<double>(s.workers, cores);
   r.realtime_factor = r.wall_seconds > 0 ? r.audio_seconds / r.wall_seconds / used : 0.0;
   r.cpu_percent = r.wall_seconds > 0 ? 100.0 * r.cpu_seconds / r.wall_seconds : 0.0;
+  r.cpu_realtime_factor = r.cpu_seconds > 0 ? r.audio_seconds / r.cpu_seconds : 0.0;
   r.peak_rss_mb = peak_rss_mb();
   return r;
 }

@@ -52,6 +52,9 @@ struct BenchResult {
   double cpu_seconds = 0.0;         // process user + system during the run
   double cpu_percent = 0.0;         // of one core
   double realtime_factor = 0.0;     // audio s per wall s per core used (min(workers, cores))
+  // Audio s per CPU s of the whole process (every thread: feeder, workers, sink, receiver).
+  // On a shared machine the wall figure also measures the other tenants; this one does not.
+  double cpu_realtime_factor = 0.0;
   double peak_rss_mb = 0.0;
   double memory_per_stream_kb = 0.0;
 };

@@ -63,6 +63,7 @@ TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema
   CHECK(j["deadline_misses"].is_number_unsigned());
   CHECK(j["drops"].is_number_unsigned());
   CHECK(j["realtime_factor"].get<double>() > 0.0);
+  CHECK(j["cpu_realtime_factor"].get<double>() > 0.0);
   CHECK(j["peak_rss_mb"].get<double>() > 1.0);
   CHECK(j["audio_seconds"].get<double>() == Approx(2.0).margin(0.5));
   const json& s = j["settings"];
