@@ -1,16 +1,26 @@
-// `jali stream AUDIO --phonemes FILE ...`: file replay through the live path. Each AUDIO /
-// --phonemes pair (or --streams N replicas of one pair) becomes an engine stream; a replay
-// thread plays the audio block by block (at real time with --realtime, else as fast as the
-// engine takes it) and releases each phoneme when a streaming aligner would have it (its end
-// time + --aligner-lag). Frames go to CSV (one file per stream, the format of `jali render
-// --format csv`) or JSON lines. Latency, deadline and drop statistics are printed at exit, on
-// SIGUSR1, and every --stats-interval seconds.
+// `jali stream AUDIO [--phonemes FILE] ...`: file replay through the live path. Each AUDIO (with
+// its --phonemes file, if given) or --streams N replicas of one becomes an engine stream; a
+// replay thread plays the audio block by block (at real time with --realtime, else as fast as
+// the engine takes it).
+//   --phonemes FILE: each phoneme is released when a streaming aligner would have it (its end
+//     time + --aligner-lag).
+//   no --phonemes: the live recognizer (speech::PhoneRecognizer) is run over each file first,
+//     fed in the replay's own blocks, and each event is released at the media time the
+//     recognizer made it available (the end of the block whose decoding emitted it), exactly
+//     as `jali live` would have it. The recognition does not depend on thread timing, so the
+//     output is the same every run and in both replay modes.
+// Frames go to CSV (one file per stream, the format of `jali render --format csv`) or JSON
+// lines. Latency, deadline and drop statistics are printed at exit, on SIGUSR1, and every
+// --stats-interval seconds; the recognizer's event count and lag at exit.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -26,7 +36,11 @@
 #include "runtime/sinks/osc_publisher_sink.h"
 #include "runtime/sinks/jsonl_sink.h"
 #include "runtime/sinks/memory_sink.h"
+#include "runtime/sinks/terminal_meter_sink.h"
 #include "runtime/sources/phoneme_file.h"
+#include "runtime/speech/pocketsphinx_recognizer.h"
+#include "runtime/speech/pocketsphinx_scoring.h"
+#include "coarticulation/notation.h"
 #include "tools/command.h"
 
 namespace {
@@ -48,13 +62,53 @@ void print_stats(const jali::engine::EngineStats& stats, const char* when) {
 
 struct Input {
   std::string audio_path;
-  std::string phoneme_path;
+  std::string phoneme_path;  // "" = recognized
   jali::AudioClip clip;
   jali::AlignedSpeech speech;
+  // Recognized inputs only: per event, the sample before which it is released (its
+  // availability) and its lag (available - end, ms).
+  std::vector<std::uint64_t> release;
+  std::vector<double> lags_ms;
+  double recognize_seconds = 0.0;  // wall time the recognition took
 };
 
+// Runs the live recognizer over the clip in `block` samples at a time (as the replay delivers
+// them) and keeps every event with its availability: nothing merged or reordered, the events
+// the live feed would push.
+void recognize(Input& in, std::size_t block) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<jali::speech::TimedPhonemeEvent> timed;
+  jali::speech::recognize_clip(in.clip, jali::speech::RecognizerConfig{}, block, &timed);
+  in.speech = jali::AlignedSpeech{};
+  in.speech.notation = "arpabet";
+  in.speech.duration = jali::MediaTime{in.clip.duration_seconds()};
+  for (const auto& t : timed) {
+    in.speech.phonemes.push_back(t.event);
+    in.release.push_back(static_cast<std::uint64_t>(std::llround(t.available.seconds * in.clip.sample_rate)));
+    in.lags_ms.push_back(1000.0 * (t.available - t.event.end));
+  }
+  in.recognize_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The recognized events as JSON lines (docs/phoneme-events.md) plus each event's "available"
+// media time; `jali stream --phonemes` and `jali render --phonemes` read the file back.
+void write_recognized(const Input& in, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw jali::InputError("cannot write " + path);
+  char line[192];
+  for (std::size_t i = 0; i < in.speech.phonemes.size(); ++i) {
+    const jali::PhonemeEvent& e = in.speech.phonemes[i];
+    const std::string label = jali::to_arpabet(jali::StressedPhoneme{e.phoneme, e.stress});
+    std::snprintf(line, sizeof line, "{\"phoneme\":\"%s\",\"start\":%.6f,\"end\":%.6f,\"available\":%.6f}\n",
+                  label.c_str(), e.start.seconds, e.end.seconds,
+                  static_cast<double>(in.release[i]) / in.clip.sample_rate);
+    out << line;
+  }
+  if (!out.flush()) throw jali::InputError("cannot write " + path);
+}
+
 int run_stream(int argc, char** argv) {
-  CLI::App app{"Stream audio + aligned phonemes through the real-time engine (file replay)", "jali stream"};
+  CLI::App app{"Stream audio + aligned (or recognized) phonemes through the real-time engine (file replay)", "jali stream"};
   std::vector<std::string> audio_paths, phoneme_paths;
   double latency_ms = 0.0, aligner_lag_ms = 0.0, deadline_ms = 2.0, fps = 60.0, stats_interval = 0.0;
   bool realtime = false, constant_jali = false;
@@ -63,7 +117,11 @@ int run_stream(int argc, char** argv) {
   std::size_t block = 256;
   std::optional<float> ja, li;
   app.add_option("AUDIO", audio_paths, "speech audio file(s); one stream each")->required();
-  app.add_option("--phonemes", phoneme_paths, "aligned phonemes (TextGrid or JSON lines), one per AUDIO")->required();
+  app.add_option("--phonemes", phoneme_paths,
+                 "aligned phonemes (TextGrid or JSON lines), one per AUDIO (none: recognize them from the audio)");
+  std::string phonemes_out;
+  app.add_option("--phonemes-out", phonemes_out,
+                 "without --phonemes: write the recognized events as JSON lines (several AUDIO: OUT.s<i>.jsonl)");
   app.add_option("--latency", latency_ms, "look-ahead L in ms: frame k is computed once audio up to t_k + L arrived")
       ->check(CLI::Range(0.0, 10000.0));
   app.add_option("--aligner-lag", aligner_lag_ms, "a phoneme is released at its end time + this (ms)")
@@ -78,6 +136,8 @@ int run_stream(int argc, char** argv) {
   app.add_option("--osc", osc, "publish frames over UDP/OSC to HOST:PORT (repeatable; IPv6 as [addr]:port)");
   app.add_option("--profile", profiles, "profile per --osc destination: native, vmc, vmc1, arkit, arkit-osc, oculus, oculus-osc");
   app.add_option("--map", maps, "retargeting map file per --osc destination (overrides the profile's)");
+  bool meter = false;
+  app.add_flag("--meter", meter, "show a live JA/LI and viseme meter of the first stream on stderr");
   app.add_option("--streams", streams, "replicas of the single AUDIO/--phonemes pair")->check(CLI::Range(1, 4096));
   app.add_option("--workers", workers, "engine worker threads")->check(CLI::Range(1, 256));
   app.add_option("--block", block, "samples per replayed audio block")->check(CLI::Range(1, 65536));
@@ -93,9 +153,13 @@ int run_stream(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  if (audio_paths.size() != phoneme_paths.size())
-    throw jali::InputError("give one --phonemes FILE per AUDIO (" + std::to_string(audio_paths.size()) +
-                           " audio, " + std::to_string(phoneme_paths.size()) + " phoneme files)");
+  const bool recognized = phoneme_paths.empty();
+  if (!recognized && audio_paths.size() != phoneme_paths.size())
+    throw jali::InputError("give one --phonemes FILE per AUDIO, or none to recognize the phonemes of every AUDIO (" +
+                           std::to_string(audio_paths.size()) + " audio, " + std::to_string(phoneme_paths.size()) +
+                           " phoneme files; mixing recognized and given phonemes is not supported)");
+  if (!recognized && !phonemes_out.empty())
+    throw jali::InputError("--phonemes-out writes recognized phonemes: it needs AUDIO without --phonemes");
   if (streams > 1 && audio_paths.size() != 1)
     throw jali::InputError("--streams N replicates one AUDIO/--phonemes pair; got " +
                            std::to_string(audio_paths.size()));
@@ -108,8 +172,12 @@ int run_stream(int argc, char** argv) {
   for (std::size_t i = 0; i < audio_paths.size(); ++i) {
     auto in = std::make_unique<Input>();
     in->audio_path = audio_paths[i];
-    in->phoneme_path = phoneme_paths[i];
     in->clip = jali::read_audio_file(in->audio_path);
+    if (recognized) {
+      inputs.push_back(std::move(in));
+      continue;
+    }
+    in->phoneme_path = phoneme_paths[i];
     in->speech = jali::read_phoneme_file(in->phoneme_path);
     const double audio_end = in->clip.duration_seconds();
     if (in->speech.duration.seconds > audio_end + 0.5)
@@ -118,6 +186,14 @@ int run_stream(int argc, char** argv) {
                                      " s but " + in->audio_path + " ends at " + std::to_string(audio_end) +
                                      " s: the files do not belong together");
     inputs.push_back(std::move(in));
+  }
+  // Recognition before any engine thread starts: a missing model fails here, and the replay
+  // then only releases what the recognizer produced. Each file gets its own recognizer.
+  if (recognized) {
+    for (auto& in : inputs) recognize(*in, block);
+    if (!phonemes_out.empty())
+      for (std::size_t i = 0; i < inputs.size(); ++i)
+        write_recognized(*inputs[i], jali::sinks::per_stream_path(phonemes_out, i, inputs.size()));
   }
 
   jali::engine::EngineConfig engine_config;
@@ -138,7 +214,7 @@ int run_stream(int argc, char** argv) {
     sc.deadline_seconds = deadline_ms / 1000.0;
     sc.min_block_frames = std::min<std::size_t>(block, 32);
     const auto id = engine.add_stream(sc);
-    replay.push_back({&engine.input(id), in.clip.samples, in.speech.phonemes, aligner_lag_ms / 1000.0});
+    replay.push_back({&engine.input(id), in.clip.samples, in.speech.phonemes, aligner_lag_ms / 1000.0, in.release});
   }
 
   std::unique_ptr<jali::sinks::FrameSink> sink;
@@ -159,6 +235,11 @@ int run_stream(int argc, char** argv) {
     pc.destinations = jali::net::destinations_from_options(osc, profiles, maps);
     osc_sink = std::make_unique<jali::sinks::OscPublisherSink>(std::move(pc));
     engine.add_sink(*osc_sink);
+  }
+  std::unique_ptr<jali::sinks::TerminalMeterSink> meter_sink;
+  if (meter) {
+    meter_sink = std::make_unique<jali::sinks::TerminalMeterSink>(stderr);
+    engine.add_sink(*meter_sink);
   }
 
   jali::engine::ReplayConfig rc;
@@ -200,6 +281,16 @@ int run_stream(int argc, char** argv) {
   for (std::size_t i = 0; i < count; ++i) media += inputs[inputs.size() > 1 ? i : 0]->clip.duration_seconds();
   std::fprintf(stderr, "jali stream: %zu stream(s) on %d worker(s), %.3f s of audio in %.3f s wall (%.1fx real time)%s\n",
                count, workers, media, wall, wall > 0 ? media / wall : 0.0, interrupted ? ", interrupted" : "");
+  if (recognized) {
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      const Input& in = *inputs[i];
+      std::fprintf(stderr,
+                   "jali stream: recognizer: %s: %zu events, lag p50 %.0f ms, p99 %.0f ms (event available - "
+                   "phoneme end), recognized in %.3f s\n",
+                   in.audio_path.c_str(), in.speech.phonemes.size(), jali::speech::quantile(in.lags_ms, 0.5),
+                   jali::speech::quantile(in.lags_ms, 0.99), in.recognize_seconds);
+    }
+  }
   if (osc_sink) {
     const auto ps = osc_sink->stats();
     std::fprintf(stderr, "jali stream: osc: %llu frames published, %llu dropped, %llu datagrams sent, %llu not sent\n",

@@ -20,10 +20,16 @@ ReplayFeeder::ReplayFeeder(std::vector<ReplayStream> streams, ReplayConfig confi
     if (!(s.aligner_lag_seconds >= 0.0)) throw std::invalid_argument("replay: aligner lag must be >= 0");
     Cursor c;
     c.stream = s;
+    if (!s.release_samples.empty() && s.release_samples.size() != s.phonemes.size())
+      throw std::invalid_argument("replay: release_samples must hold one sample per phoneme");
     const double rate = s.input->sample_rate();
-    for (const PhonemeEvent& p : s.phonemes) {
-      const double t = std::max(0.0, (p.end.seconds + s.aligner_lag_seconds) * rate);
-      c.release.push_back(static_cast<std::uint64_t>(std::llround(t)));
+    if (!s.release_samples.empty()) {
+      c.release.assign(s.release_samples.begin(), s.release_samples.end());
+    } else {
+      for (const PhonemeEvent& p : s.phonemes) {
+        const double t = std::max(0.0, (p.end.seconds + s.aligner_lag_seconds) * rate);
+        c.release.push_back(static_cast<std::uint64_t>(std::llround(t)));
+      }
     }
     // An aligner emits in order; keep release points monotone so the FIFO holds exactly.
     for (std::size_t k = 1; k < c.release.size(); ++k) c.release[k] = std::max(c.release[k], c.release[k - 1]);

@@ -13,7 +13,9 @@
 // Phonemes: the simulated aligner has phoneme p at media time end(p) + aligner_lag. Each event
 // goes to the ingest queue before the audio block that reaches that time, stamped with its
 // release sample; the worker hands it to the pipeline exactly there. So output depends only on
-// the inputs, never on thread timing, and is the same in both modes.
+// the inputs, never on thread timing, and is the same in both modes. A source with its own
+// availability times (the recognizer run over the file: each event's `available` media time)
+// gives them as `release_samples` instead, one per phoneme.
 //
 // Threads: construct/start/join/stop on a control thread. The feeder thread's audio pushes run
 // inside a rt::RealtimeScope (it plays the audio thread's part).
@@ -35,6 +37,9 @@ struct ReplayStream {
   std::span<const float> samples;         // mono at input->sample_rate(); must outlive the feeder
   std::span<const PhonemeEvent> phonemes; // media-time order; must outlive the feeder
   double aligner_lag_seconds = 0.0;       // >= 0
+  // Optional: the sample before which each phoneme is released (one per phoneme, non-decreasing;
+  // must outlive the feeder). Empty: end time + aligner_lag_seconds.
+  std::span<const std::uint64_t> release_samples;
 };
 
 struct ReplayConfig {
@@ -46,7 +51,8 @@ struct ReplayConfig {
 
 class ReplayFeeder {
  public:
-  // Throws std::invalid_argument for a null input, a negative lag or block_frames == 0.
+  // Throws std::invalid_argument for a null input, a negative lag, block_frames == 0, or
+  // release_samples that are neither empty nor one per phoneme.
   ReplayFeeder(std::vector<ReplayStream> streams, ReplayConfig config);
   ~ReplayFeeder();  // stop()
   ReplayFeeder(const ReplayFeeder&) = delete;
