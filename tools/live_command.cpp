@@ -1,7 +1,12 @@
-// `jali live`: a capture device (PortAudio or RtAudio) into one engine stream, with live phoneme
-// events as JSON lines on stdin (docs/phoneme-events.md), frames to CSV / JSON lines. Runs until
-// Ctrl-C, --seconds, or (with --phonemes-from stdin) the end of stdin. Without a usable input
-// device it fails at once with one line naming the devices the backend found.
+// `jali live`: a capture device (PortAudio or RtAudio) into one engine stream. Phoneme events
+// come from the live recognizer (default: pocketsphinx on the same audio, speech::RecognizerFeed),
+// or as JSON lines on stdin (docs/phoneme-events.md), or nowhere (--phonemes-from none). Frames
+// go to CSV / JSON lines, over UDP/OSC (--osc, e.g. VMC to VSeeFace), and to a terminal meter.
+// Runs until Ctrl-C, --seconds, or (with --phonemes-from stdin) the end of stdin. Without a
+// usable input device it fails at once with one line naming the devices the backend found.
+//
+// The device callback fans each block out to the engine stream and to the recognizer's ring
+// (both real-time safe pushes); the recognizer decodes on its own thread.
 #include <CLI/CLI.hpp>
 #include <poll.h>
 #include <unistd.h>
@@ -13,17 +18,23 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "runtime/audio/devices.h"
 #include "runtime/engine/engine.h"
 #include "runtime/input_error.h"
 #include "runtime/rt/wall_clock.h"
+#include "net/destinations.h"
 #include "runtime/sinks/csv_sink.h"
 #include "runtime/sinks/jsonl_sink.h"
 #include "runtime/sinks/memory_sink.h"
+#include "runtime/sinks/osc_publisher_sink.h"
+#include "runtime/sinks/terminal_meter_sink.h"
 #include "runtime/sources/phoneme_events_jsonl.h"
+#include "runtime/speech/recognizer_feed.h"
 #include "tools/command.h"
 
 namespace {
@@ -115,8 +126,9 @@ class LineIngest {
 };
 
 int run_live(int argc, char** argv) {
-  CLI::App app{"Lip sync from a capture device, phonemes as JSON lines on stdin", "jali live"};
-  std::string backend_name = "portaudio", device, phonemes_from, csv_path, jsonl_path;
+  CLI::App app{"Lip sync from a capture device, phonemes recognized from it (or JSON lines on stdin)", "jali live"};
+  std::string backend_name = "portaudio", device, phonemes_from = "recognizer", csv_path, jsonl_path,
+              client_name = "jali";
   double latency_ms = 40.0, deadline_ms = 2.0, fps = 60.0, seconds = 0.0, stats_interval = 0.0;
   int rate = 0;
   std::size_t block = 256;
@@ -125,8 +137,17 @@ int run_live(int argc, char** argv) {
   app.add_option("--rate", rate, "sample rate in Hz, 16000..48000 (default: the device's)")
       ->check(CLI::Range(16000, 48000));
   app.add_option("--block", block, "frames per device callback asked for")->check(CLI::Range(16, 8192));
-  app.add_option("--phonemes-from", phonemes_from, "where live phoneme events come from")
-      ->check(CLI::IsMember({"stdin"}));
+  app.add_option("--client-name", client_name, "JACK client name (JACK backends)");
+  app.add_option("--phonemes-from", phonemes_from,
+                 "where phoneme events come from: recognizer (pocketsphinx on the captured audio), "
+                 "stdin (JSON lines), none")
+      ->check(CLI::IsMember({"recognizer", "stdin", "none"}));
+  std::vector<std::string> osc, profiles, maps;
+  bool meter = false;
+  app.add_option("--osc", osc, "publish frames over UDP/OSC to HOST:PORT (repeatable; IPv6 as [addr]:port)");
+  app.add_option("--profile", profiles, "profile per --osc destination: native, vmc, vmc1, arkit, arkit-osc, oculus, oculus-osc");
+  app.add_option("--map", maps, "retargeting map file per --osc destination (overrides the profile's)");
+  app.add_flag("--meter", meter, "show a live JA/LI and viseme meter on stderr");
   app.add_option("--latency", latency_ms, "look-ahead L in ms")->check(CLI::Range(0.0, 10000.0));
   app.add_option("--deadline", deadline_ms, "processing deadline D in ms")->check(CLI::Range(0.001, 10000.0));
   app.add_option("--fps", fps, "frames per second")->check(CLI::Range(1.0, 1000.0));
@@ -147,6 +168,7 @@ int run_live(int argc, char** argv) {
   capture.device = device;
   capture.sample_rate = rate;
   capture.block_frames = block;
+  capture.client_name = client_name;
   // Throws DeviceError naming the devices found (e.g. none: no microphone, no sound server).
   std::unique_ptr<jali::audio::AudioSource> source = jali::audio::open_capture(backend, capture);
   const int sample_rate = source->sample_rate();
@@ -170,9 +192,31 @@ int run_live(int argc, char** argv) {
   else
     sink = std::make_unique<jali::sinks::MemorySink>(false);
   engine.add_sink(*sink);
+  std::unique_ptr<jali::sinks::OscPublisherSink> osc_sink;
+  if (!osc.empty()) {
+    jali::net::PublisherConfig pc;
+    pc.destinations = jali::net::destinations_from_options(osc, profiles, maps);
+    osc_sink = std::make_unique<jali::sinks::OscPublisherSink>(std::move(pc));
+    engine.add_sink(*osc_sink);
+  }
+  std::unique_ptr<jali::sinks::TerminalMeterSink> meter_sink;
+  if (meter) {
+    meter_sink = std::make_unique<jali::sinks::TerminalMeterSink>(stderr);
+    engine.add_sink(*meter_sink);
+  }
+  // The recognizer loads its model (about 0.2 s) before any audio flows.
+  std::unique_ptr<jali::speech::RecognizerFeed> feed;
+  if (phonemes_from == "recognizer") {
+    jali::speech::RecognizerFeedConfig fc;
+    fc.recognizer.sample_rate = sample_rate;
+    feed = std::make_unique<jali::speech::RecognizerFeed>(fc, engine.input(id));
+  }
 
+  const char* source_text = phonemes_from == "recognizer" ? "phonemes recognized from the audio (pocketsphinx)"
+                            : phonemes_from == "stdin"    ? "phonemes from stdin"
+                                                          : "no phoneme input (mouth stays neutral)";
   std::fprintf(stderr, "jali live: %s, latency %.0f ms, %s\n", source->description().c_str(), latency_ms,
-               phonemes_from.empty() ? "no phoneme input (mouth stays neutral)" : "phonemes from stdin");
+               source_text);
   std::signal(SIGUSR1, on_sigusr1);
   std::signal(SIGINT, on_sigint);
   std::signal(SIGTERM, on_sigint);
@@ -182,7 +226,19 @@ int run_live(int argc, char** argv) {
     ingest.emplace(STDIN_FILENO, engine.input(id));
     ingest->start();
   }
-  source->start(engine.input(id).block_callback());
+  if (feed) {
+    feed->start();
+    // Fan-out: the same block to the engine and to the recognizer's ring (two real-time safe
+    // pushes; the lambda holds two pointers, so std::function stores it without allocating).
+    jali::engine::StreamInput* input = &engine.input(id);
+    jali::speech::RecognizerFeed* recognizer = feed.get();
+    source->start([input, recognizer](std::span<const float> mono, std::uint64_t first, std::int64_t arrival) {
+      input->push_audio(mono, first, arrival);
+      recognizer->push_audio(mono, first);
+    });
+  } else {
+    source->start(engine.input(id).block_callback());
+  }
   const auto t0 = std::chrono::steady_clock::now();
   auto next_stats = t0 + std::chrono::duration<double>(stats_interval);
   for (;;) {
@@ -198,6 +254,8 @@ int run_live(int argc, char** argv) {
     }
   }
   source->stop();  // no callback runs after this: the audio producer has ended
+  // The recognizer's last events go in before the stream ends (they would be lost after).
+  if (feed) feed->finish();
   engine.input(id).end_of_input(jali::rt::steady_now_ns());
   if (ingest) ingest->stop();
   engine.wait_finished(std::chrono::seconds(5));
@@ -212,11 +270,29 @@ int run_live(int argc, char** argv) {
                static_cast<unsigned long long>(src.blocks), static_cast<unsigned long long>(src.frames),
                static_cast<unsigned long long>(src.xruns), static_cast<unsigned long long>(src.gap_frames),
                ingest && ingest->bad_lines() ? (", " + std::to_string(ingest->bad_lines()) + " bad phoneme lines").c_str() : "");
+  if (feed) {
+    const auto r = feed->stats();
+    std::fprintf(stderr,
+                 "jali live: recognizer: %llu events, lag p50 %.0f ms, p99 %.0f ms (event available - phoneme end); "
+                 "%.3f s decoded, %llu samples dropped, %llu gap samples, %llu events refused\n",
+                 static_cast<unsigned long long>(r.events), r.lag_p50_ms, r.lag_p99_ms, r.audio_seconds,
+                 static_cast<unsigned long long>(r.dropped_samples), static_cast<unsigned long long>(r.gap_samples),
+                 static_cast<unsigned long long>(r.events_refused));
+    if (!r.error.empty()) std::fprintf(stderr, "jali live: error: recognizer: %s\n", r.error.c_str());
+  }
+  if (osc_sink) {
+    const auto ps = osc_sink->stats();
+    std::fprintf(stderr, "jali live: osc: %llu frames published, %llu dropped, %llu datagrams sent, %llu not sent\n",
+                 static_cast<unsigned long long>(ps.frames_published),
+                 static_cast<unsigned long long>(ps.frames_dropped),
+                 static_cast<unsigned long long>(ps.datagrams_sent),
+                 static_cast<unsigned long long>(ps.datagrams_dropped + ps.send_errors));
+  }
   for (const auto& e : engine.sink_errors()) std::fprintf(stderr, "jali live: error: %s\n", e.c_str());
   return engine.sink_errors().empty() ? 0 : 2;
 }
 
 const jali::cli::CommandRegistration kRegistration{
-    "live", "lip sync from a capture device, phonemes as JSON lines on stdin", run_live};
+    "live", "lip sync from a capture device, phonemes recognized from it or as JSON lines on stdin", run_live};
 
 }  // namespace
