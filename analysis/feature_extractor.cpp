@@ -101,14 +101,25 @@ std::int64_t FeatureExtractor::last_hf_subframe(std::int64_t k) const noexcept {
   return static_cast<std::int64_t>(std::floor(limit / hf_.hop()));
 }
 
-void FeatureExtractor::push_sample(float x) noexcept {
-  if (!std::isfinite(x)) {
-    ++summary_.nonfinite_samples;
-    x = 0.0f;
-  } else if (std::fabs(x) >= 0.999f) {
-    ++summary_.clipped_samples;
+void FeatureExtractor::ingest(std::span<const float> samples) noexcept {
+  // Sanitised in a small local buffer (NaN/Inf become 0 and are counted, near-full-scale
+  // samples are counted), then appended to the ring in one copy instead of sample by sample.
+  constexpr std::size_t kChunk = 64;
+  float clean[kChunk];
+  for (std::size_t done = 0; done < samples.size(); done += kChunk) {
+    const std::size_t n = std::min(kChunk, samples.size() - done);
+    std::int64_t nonfinite = 0, clipped = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const float x = samples[done + i];
+      const bool finite = std::isfinite(x);
+      nonfinite += finite ? 0 : 1;
+      clipped += finite && std::fabs(x) >= 0.999f ? 1 : 0;
+      clean[i] = finite ? x : 0.0f;
+    }
+    summary_.nonfinite_samples += nonfinite;
+    summary_.clipped_samples += clipped;
+    input_.push(std::span<const float>(clean, n));
   }
-  input_.push(x);
 }
 
 bool FeatureExtractor::frame_ready(std::int64_t k, bool at_end) const noexcept {
@@ -207,8 +218,14 @@ std::size_t FeatureExtractor::process(std::span<const float> block, std::span<Fe
   out_ = out;
   out_count_ = 0;
   if (flushed_) return 0;
-  for (const float x : block) {
-    push_sample(x);
+  // Pump whenever the input reaches a multiple of 64 samples (and at the end of the block):
+  // the work per pump stays small and the schedule does not depend on the block size.
+  std::size_t done = 0;
+  while (done < block.size()) {
+    const std::size_t to_boundary = 64 - static_cast<std::size_t>(input_.end() & 63);
+    const std::size_t n = std::min(to_boundary, block.size() - done);
+    ingest(block.subspan(done, n));
+    done += n;
     if ((input_.end() & 63) == 0) pump(false);
   }
   pump(false);

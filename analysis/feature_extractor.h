@@ -59,7 +59,7 @@ class FeatureExtractor {
     std::vector<double> autocorrelation;  // for the second pass on the chosen candidate
   };
 
-  void push_sample(float x) noexcept;
+  void ingest(std::span<const float> samples) noexcept;
   void pump(bool at_end) noexcept;
   bool frame_ready(std::int64_t k, bool at_end) const noexcept;
   void compute_frame(std::int64_t k, bool at_end) noexcept;

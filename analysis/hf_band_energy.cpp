@@ -1,18 +1,10 @@
 #include "hf_band_energy.h"
 
-#include <kissfft/kiss_fftr.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace jali::analysis {
-
-struct HfBandEnergy::Fft {
-  kiss_fftr_cfg forward = nullptr;
-  std::vector<kiss_fft_cpx> spectrum;
-  ~Fft() { kiss_fftr_free(forward); }
-};
 
 namespace {
 // Praat's Spectrum_passHannBand: amplitude factor 0 outside [low - s, high + s], raised
@@ -45,40 +37,29 @@ HfBandEnergy::HfBandEnergy(double sample_rate, int length, int taper, double low
     const double parseval = (k == 0 || k == nfft_ / 2) ? 1.0 : 2.0;
     gain_[static_cast<std::size_t>(k)] = static_cast<float>(a * a * parseval / nfft_);
   }
-  fft_ = new Fft;
-  fft_->forward = kiss_fftr_alloc(nfft_, 0, nullptr, nullptr);
-  fft_->spectrum.resize(static_cast<std::size_t>(nfft_ / 2 + 1));
-}
-
-HfBandEnergy::~HfBandEnergy() { delete fft_; }
-HfBandEnergy::HfBandEnergy(HfBandEnergy&& o) noexcept { *this = std::move(o); }
-HfBandEnergy& HfBandEnergy::operator=(HfBandEnergy&& o) noexcept {
-  if (this == &o) return *this;
-  delete fft_;
-  nfft_ = o.nfft_;
-  taper_ = o.taper_;
-  window_ = std::move(o.window_);
-  frame_ = std::move(o.frame_);
-  gain_ = std::move(o.gain_);
-  fft_ = o.fft_;
-  o.fft_ = nullptr;
-  return *this;
+  first_bin_ = 0;
+  while (first_bin_ <= nfft_ / 2 && gain_[static_cast<std::size_t>(first_bin_)] == 0.0f) ++first_bin_;
+  last_bin_ = nfft_ / 2;
+  while (last_bin_ >= first_bin_ && gain_[static_cast<std::size_t>(last_bin_)] == 0.0f) --last_bin_;
+  fft_ = RealFft(nfft_);
+  power_.assign(gain_.size(), 0.0f);
 }
 
 double HfBandEnergy::energy(std::span<const float> x) noexcept {
-  const std::size_t n = window_.size();
-  bool silent = true;
-  for (std::size_t i = 0; i < n; ++i) {
-    frame_[i] = x[i] * window_[i];
-    silent = silent && x[i] == 0.0f;
-  }
+  const std::size_t n = window_.size(), t = static_cast<std::size_t>(taper_);
+  const bool silent = std::all_of(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n), [](float v) { return v == 0.0f; });
   if (silent) return 0.0;  // digital silence (stop closures, padding): no FFT needed
-  kiss_fftr(fft_->forward, frame_.data(), fft_->spectrum.data());
+  // The window is 1 between the tapers: only the tapers need multiplying.
+  for (std::size_t i = 0; i < t; ++i) frame_[i] = x[i] * window_[i];
+  std::copy(x.begin() + static_cast<std::ptrdiff_t>(t), x.begin() + static_cast<std::ptrdiff_t>(n - t),
+            frame_.begin() + static_cast<std::ptrdiff_t>(t));
+  for (std::size_t i = n - t; i < n; ++i) frame_[i] = x[i] * window_[i];
+  // Only the bins where the band mask is non-zero contribute.
+  if (last_bin_ < first_bin_) return 0.0;
+  fft_.power_spectrum(frame_, power_, first_bin_, last_bin_);
   double e = 0.0;
-  for (std::size_t k = 0; k < gain_.size(); ++k) {
-    const auto& c = fft_->spectrum[k];
-    e += static_cast<double>(gain_[k]) * (static_cast<double>(c.r) * c.r + static_cast<double>(c.i) * c.i);
-  }
+  for (int k = first_bin_; k <= last_bin_; ++k)
+    e += static_cast<double>(gain_[static_cast<std::size_t>(k)]) * power_[static_cast<std::size_t>(k)];
   return e;
 }
 

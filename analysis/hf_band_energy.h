@@ -14,7 +14,7 @@
 #include <span>
 #include <vector>
 
-struct kiss_fftr_state;
+#include "real_fft.h"
 
 namespace jali::analysis {
 
@@ -24,11 +24,6 @@ class HfBandEnergy {
   // length: N samples (a power of two, the FFT size), taper: T < N/2 samples; hop H = N - T.
   // Band [low_hz, high_hz] with Hann edges of +-smoothing_hz.
   HfBandEnergy(double sample_rate, int length, int taper, double low_hz, double high_hz, double smoothing_hz);
-  ~HfBandEnergy();
-  HfBandEnergy(HfBandEnergy&&) noexcept;
-  HfBandEnergy& operator=(HfBandEnergy&&) noexcept;
-  HfBandEnergy(const HfBandEnergy&) = delete;
-  HfBandEnergy& operator=(const HfBandEnergy&) = delete;
 
   int hop() const noexcept { return nfft_ - taper_; }
   int taper() const noexcept { return taper_; }
@@ -40,9 +35,10 @@ class HfBandEnergy {
 
  private:
   int nfft_ = 0, taper_ = 0;
+  int first_bin_ = 0, last_bin_ = -1;         // the bins with a non-zero band mask
   std::vector<float> window_, frame_, gain_;  // gain_: squared band mask per bin, x Parseval weight
-  struct Fft;
-  Fft* fft_ = nullptr;
+  std::vector<float> power_;                  // |spectrum|^2 of the band's bins
+  RealFft fft_;
 };
 
 }  // namespace jali::analysis

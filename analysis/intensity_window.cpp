@@ -21,11 +21,14 @@ IntensityWindow::IntensityWindow(double sample_rate, double minimum_pitch_hz) {
   i0_beta_ = bessel_i0(beta_);
   w_.resize(static_cast<std::size_t>(2 * half_ + 1));
   sum_w_ = 0.0;
-  for (int i = -half_; i <= half_; ++i) {
-    const double u = i / sample_rate / half_seconds_;
-    w_[static_cast<std::size_t>(i + half_)] = static_cast<float>(weight(u));
-    sum_w_ += w_[static_cast<std::size_t>(i + half_)];
+  // The window is symmetric (u and -u give the same weight bit for bit): evaluate the
+  // Bessel series for one half only.
+  for (int i = 0; i <= half_; ++i) {
+    const auto v = static_cast<float>(weight(i / sample_rate / half_seconds_));
+    w_[static_cast<std::size_t>(half_ + i)] = v;
+    w_[static_cast<std::size_t>(half_ - i)] = v;
   }
+  for (const float v : w_) sum_w_ += v;
 }
 
 double IntensityWindow::weight(double u) const noexcept {

@@ -1,7 +1,5 @@
 #include "pitch_candidates.h"
 
-#include <kissfft/kiss_fftr.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -9,16 +7,6 @@
 #include "peak_interpolation.h"
 
 namespace jali::analysis {
-
-struct PitchCandidateAnalyzer::Fft {
-  kiss_fftr_cfg forward = nullptr;
-  kiss_fftr_cfg inverse = nullptr;
-  std::vector<kiss_fft_cpx> spectrum;
-  ~Fft() {
-    kiss_fftr_free(forward);
-    kiss_fftr_free(inverse);
-  }
-};
 
 PitchCandidateAnalyzer::PitchCandidateAnalyzer(double rate_hz, double floor_hz, double ceiling_hz,
                                                int max_candidates, double voicing_threshold,
@@ -76,31 +64,8 @@ PitchCandidateAnalyzer::PitchCandidateAnalyzer(double rate_hz, double floor_hz, 
 
   frame_.assign(static_cast<std::size_t>(nfft_), 0.0f);
   r_.assign(static_cast<std::size_t>(2 * brent_ixmax_ + 1), 0.0);
-  fft_ = new Fft;
-  fft_->forward = kiss_fftr_alloc(nfft_, 0, nullptr, nullptr);
-  fft_->inverse = kiss_fftr_alloc(nfft_, 1, nullptr, nullptr);
-  fft_->spectrum.resize(static_cast<std::size_t>(nfft_ / 2 + 1));
-}
-
-PitchCandidateAnalyzer::~PitchCandidateAnalyzer() { delete fft_; }
-
-PitchCandidateAnalyzer::PitchCandidateAnalyzer(PitchCandidateAnalyzer&& o) noexcept { *this = std::move(o); }
-
-PitchCandidateAnalyzer& PitchCandidateAnalyzer::operator=(PitchCandidateAnalyzer&& o) noexcept {
-  if (this == &o) return *this;
-  delete fft_;
-  rate_ = o.rate_; dx_ = o.dx_; floor_ = o.floor_; ceiling_ = o.ceiling_;
-  max_candidates_ = o.max_candidates_;
-  voicing_threshold_ = o.voicing_threshold_; octave_cost_ = o.octave_cost_;
-  nsamp_period_ = o.nsamp_period_; halfnsamp_period_ = o.halfnsamp_period_;
-  nsamp_window_ = o.nsamp_window_; halfnsamp_window_ = o.halfnsamp_window_;
-  maximum_lag_ = o.maximum_lag_; brent_ixmax_ = o.brent_ixmax_; nfft_ = o.nfft_; extent_ = o.extent_;
-  window_ = std::move(o.window_); window_r_ = std::move(o.window_r_);
-  inverse_window_r_ = std::move(o.inverse_window_r_);
-  frame_ = std::move(o.frame_); r_ = std::move(o.r_);
-  fft_ = o.fft_;
-  o.fft_ = nullptr;
-  return *this;
+  fft_ = RealFft(nfft_);
+  power_.assign(static_cast<std::size_t>(nfft_ / 2 + 1), 0.0f);
 }
 
 std::int64_t PitchCandidateAnalyzer::first_sample(double t) const noexcept {
@@ -141,12 +106,8 @@ void PitchCandidateAnalyzer::analyse(std::span<const float> x, PitchCandidates& 
   if (local_peak == 0.0) return;  // absolute silence is always voiceless
 
   // Autocorrelation = inverse FFT of the power spectrum.
-  kiss_fftr(fft_->forward, frame_.data(), fft_->spectrum.data());
-  for (auto& c : fft_->spectrum) {
-    c.r = c.r * c.r + c.i * c.i;
-    c.i = 0.0f;
-  }
-  kiss_fftri(fft_->inverse, fft_->spectrum.data(), frame_.data());
+  fft_.power_spectrum(frame_, power_);
+  fft_.inverse_real_even(power_, frame_);
   const double ac0 = frame_[0];
   if (!(ac0 > 0.0)) return;
   const int B = brent_ixmax_;

@@ -10,7 +10,7 @@
 #include <span>
 #include <vector>
 
-struct kiss_fftr_state;
+#include "real_fft.h"
 
 namespace jali::analysis {
 
@@ -32,11 +32,6 @@ class PitchCandidateAnalyzer {
   // rate_hz: sample rate of the (decimated) pitch signal.
   PitchCandidateAnalyzer(double rate_hz, double floor_hz, double ceiling_hz, int max_candidates,
                          double voicing_threshold, double octave_cost);
-  ~PitchCandidateAnalyzer();
-  PitchCandidateAnalyzer(PitchCandidateAnalyzer&&) noexcept;
-  PitchCandidateAnalyzer& operator=(PitchCandidateAnalyzer&&) noexcept;
-  PitchCandidateAnalyzer(const PitchCandidateAnalyzer&) = delete;
-  PitchCandidateAnalyzer& operator=(const PitchCandidateAnalyzer&) = delete;
 
   // The frame centred at t (seconds) needs the samples [first_sample(t), first_sample(t) + span()).
   std::int64_t first_sample(double t) const noexcept;
@@ -68,8 +63,8 @@ class PitchCandidateAnalyzer {
   std::vector<double> inverse_window_r_;
   std::vector<float> frame_;     // nfft_
   std::vector<double> r_;        // lags -brent_ixmax .. +brent_ixmax, index lag + brent_ixmax
-  struct Fft;
-  Fft* fft_ = nullptr;
+  std::vector<float> power_;     // |spectrum|^2, nfft_ / 2 + 1 bins
+  RealFft fft_;
 };
 
 }  // namespace jali::analysis

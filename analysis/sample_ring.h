@@ -3,6 +3,7 @@
 // Every sample is stored twice (at i and i + capacity), so any run of up to `capacity`
 // consecutive samples is one contiguous span: windows never need to be copied out of a
 // wrapped ring. Sized once at construction; push/read never allocate.
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -28,6 +29,19 @@ class SampleRing {
     data_[i] = v;
     data_[i + capacity_] = v;
     ++end_;
+  }
+
+  // Appends values.size() <= capacity samples: the same as pushing them one by one.
+  void push(std::span<const T> values) noexcept {
+    std::size_t done = 0;
+    while (done < values.size()) {
+      const std::size_t i = static_cast<std::size_t>(end_) & (capacity_ - 1);
+      const std::size_t n = std::min(values.size() - done, capacity_ - i);  // up to the wrap
+      std::copy_n(values.data() + done, n, data_.data() + i);
+      std::copy_n(values.data() + done, n, data_.data() + i + capacity_);
+      done += n;
+      end_ += static_cast<std::int64_t>(n);
+    }
   }
 
   // Samples [first, first + n); first >= end() - capacity() and first + n <= end(), n <= capacity.
