@@ -108,6 +108,14 @@ void FeatureExtractor::ingest(std::span<const float> samples) noexcept {
   float clean[kChunk];
   for (std::size_t done = 0; done < samples.size(); done += kChunk) {
     const std::size_t n = std::min(kChunk, samples.size() - done);
+    // Common case first: every sample finite and below the clipping level (NaN and Inf
+    // fail the comparison), checked without branches, then copied as it is.
+    int ordinary = 1;
+    for (std::size_t i = 0; i < n; ++i) ordinary &= std::fabs(samples[done + i]) < 0.999f ? 1 : 0;
+    if (ordinary) {
+      input_.push(samples.subspan(done, n));
+      continue;
+    }
     std::int64_t nonfinite = 0, clipped = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const float x = samples[done + i];

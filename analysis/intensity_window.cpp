@@ -8,6 +8,49 @@
 
 namespace jali::analysis {
 
+namespace {
+
+// Eight float lanes per pass, folded into double every 256 samples, so the compiler
+// vectorises without reassociating a reduction.
+constexpr int kLanes = 8, kFold = 256;
+
+double lane_sum(const float* xs, int lo, int hi) noexcept {
+  double sum = 0.0;
+  int i = lo;
+  while (i < hi) {
+    const int stop = std::min(hi, i + kFold);
+    float acc[kLanes] = {};
+    for (; i + kLanes <= stop; i += kLanes)
+      for (int j = 0; j < kLanes; ++j) acc[j] += xs[i + j];
+    for (; i < stop; ++i) acc[0] += xs[i];
+    for (int j = 0; j < kLanes; ++j) sum += acc[j];
+  }
+  return sum;
+}
+
+// sum of w (x - m)^2 over [lo, hi)
+double lane_weighted_squares(const float* xs, const float* ws, float m, int lo, int hi) noexcept {
+  double sum = 0.0;
+  int i = lo;
+  while (i < hi) {
+    const int stop = std::min(hi, i + kFold);
+    float acc[kLanes] = {};
+    for (; i + kLanes <= stop; i += kLanes)
+      for (int j = 0; j < kLanes; ++j) {
+        const float d = xs[i + j] - m;
+        acc[j] += ws[i + j] * d * d;
+      }
+    for (; i < stop; ++i) {
+      const float d = xs[i] - m;
+      acc[0] += ws[i] * d * d;
+    }
+    for (int j = 0; j < kLanes; ++j) sum += acc[j];
+  }
+  return sum;
+}
+
+}  // namespace
+
 float power_to_db(double power) noexcept {
   const double p = power / 4e-10;
   return p < 1e-30 ? -300.0f : static_cast<float>(10.0 * std::log10(p));
@@ -20,7 +63,6 @@ IntensityWindow::IntensityWindow(double sample_rate, double minimum_pitch_hz) {
   beta_ = 2.0 * std::numbers::pi * std::numbers::pi + 0.5;
   i0_beta_ = bessel_i0(beta_);
   w_.resize(static_cast<std::size_t>(2 * half_ + 1));
-  sum_w_ = 0.0;
   // The window is symmetric (u and -u give the same weight bit for bit): evaluate the
   // Bessel series for one half only.
   for (int i = 0; i <= half_; ++i) {
@@ -28,7 +70,7 @@ IntensityWindow::IntensityWindow(double sample_rate, double minimum_pitch_hz) {
     w_[static_cast<std::size_t>(half_ + i)] = v;
     w_[static_cast<std::size_t>(half_ - i)] = v;
   }
-  for (const float v : w_) sum_w_ += v;
+  full_lane_sum_w_ = lane_sum(w_.data(), 0, 2 * half_ + 1);
 }
 
 double IntensityWindow::weight(double u) const noexcept {
@@ -42,43 +84,12 @@ double IntensityWindow::power(std::span<const float> x, int lo, int hi) const no
   hi = std::min(hi, 2 * half_ + 1);
   if (hi <= lo) return 0.0;
   // Two passes (mean, then the weighted squares of the deviations) so a large DC offset
-  // cannot cancel digits; eight float lanes per pass, folded into double every 256
-  // samples, so the compiler vectorises without reassociating a reduction.
-  const float* xs = x.data();
-  const float* ws = w_.data();
-  constexpr int kLanes = 8, kFold = 256;
-  double sum_x = 0.0;
-  int i = lo;
-  while (i < hi) {
-    const int stop = std::min(hi, i + kFold);
-    float acc[kLanes] = {};
-    for (; i + kLanes <= stop; i += kLanes)
-      for (int j = 0; j < kLanes; ++j) acc[j] += xs[i + j];
-    for (; i < stop; ++i) acc[0] += xs[i];
-    for (float a : acc) sum_x += a;
-  }
+  // cannot cancel digits. The sum of the weights of the whole window is computed once
+  // (by the same lane sum, so the value is the same).
+  const double sum_x = lane_sum(x.data(), lo, hi);
   const float m = static_cast<float>(sum_x / (hi - lo));
-  double sum_wd2 = 0.0, sum_w = 0.0;
-  i = lo;
-  while (i < hi) {
-    const int stop = std::min(hi, i + kFold);
-    float acc[kLanes] = {}, accw[kLanes] = {};
-    for (; i + kLanes <= stop; i += kLanes)
-      for (int j = 0; j < kLanes; ++j) {
-        const float d = xs[i + j] - m;
-        acc[j] += ws[i + j] * d * d;
-        accw[j] += ws[i + j];
-      }
-    for (; i < stop; ++i) {
-      const float d = xs[i] - m;
-      acc[0] += ws[i] * d * d;
-      accw[0] += ws[i];
-    }
-    for (int j = 0; j < kLanes; ++j) {
-      sum_wd2 += acc[j];
-      sum_w += accw[j];
-    }
-  }
+  const double sum_wd2 = lane_weighted_squares(x.data(), w_.data(), m, lo, hi);
+  const double sum_w = lo == 0 && hi == 2 * half_ + 1 ? full_lane_sum_w_ : lane_sum(w_.data(), lo, hi);
   return sum_w > 0.0 ? sum_wd2 / sum_w : 0.0;
 }
 

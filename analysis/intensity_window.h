@@ -34,7 +34,7 @@ class IntensityWindow {
   double half_seconds_ = 0.0;
   double beta_ = 0.0, i0_beta_ = 1.0;
   std::vector<float> w_;
-  double sum_w_ = 0.0;
+  double full_lane_sum_w_ = 0.0;  // sum of w_ as power() adds it up, for whole windows
 };
 
 // dB re (2e-5 Pa)^2, Praat's floor: -300 dB for power < 1e-30 (after dividing by 4e-10).

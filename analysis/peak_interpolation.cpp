@@ -12,28 +12,46 @@ namespace {
 // y at 1-based position i.
 inline double at(std::span<const double> y, long i) { return y[static_cast<std::size_t>(i - 1)]; }
 
-// One half of the windowed-sinc sum: samples i = first, first + dir, ... (count of them),
-// with phase = pi * |x - first| at the first sample and half_sin = sin(phase) / 2 (the
-// same for both halves: sin(pi f) = sin(pi (1 - f))). The sinc's sine flips sign every
-// sample; the window's cosine is advanced by rotation (sin/cos of the step given) instead
-// of calling cos() per term.
-double half_sum(std::span<const double> y, long first, int dir, long count, double phase, double half_sin,
-                double depth, double sin_step, double cos_step) {
-  const double pi = std::numbers::pi;
-  const double wphase = phase / depth;
-  double sw = std::sin(wphase), cw = std::cos(wphase);
-  double sum = 0.0;
-  long i = first;
-  for (long n = 0; n < count; ++n, i += dir) {
+// State of one half of the windowed-sinc sum: samples i = first, first + dir, ... with
+// phase = pi * |x - first| at the first sample and half_sin = sin(phase) / 2 (the same for
+// both halves: sin(pi f) = sin(pi (1 - f))). The sinc's sine flips sign every sample; the
+// window's cosine is advanced by rotation (sin/cos of the step given) instead of calling
+// cos() per term.
+struct HalfSum {
+  long i;
+  double phase, half_sin, sw, cw, sum = 0.0;
+  HalfSum(long first, double phase0, double half_sin0, double depth)
+      : i(first), phase(phase0), half_sin(half_sin0), sw(std::sin(phase0 / depth)), cw(std::cos(phase0 / depth)) {}
+  void add(std::span<const double> y, int dir, double sin_step, double cos_step) {
     sum += at(y, i) * (half_sin / phase * (1.0 + cw));
-    phase += pi;
+    i += dir;
+    phase += std::numbers::pi;
     half_sin = -half_sin;
     const double s = cw * sin_step + sw * cos_step;
     cw = cw * cos_step - sw * sin_step;
     sw = s;
   }
-  return sum;
+};
+
+// sin and cos of pi / (depth + 0.5) for the depths used (0 .. 700): the same values as
+// computing them per call, computed once.
+struct StepTable {
+  static constexpr int kMaxDepth = 700;
+  double sin_step[kMaxDepth + 1], cos_step[kMaxDepth + 1];
+  StepTable() {
+    for (int d = 0; d <= kMaxDepth; ++d) {
+      const double step = std::numbers::pi / (static_cast<double>(d) + 0.5);
+      sin_step[d] = std::sin(step);
+      cos_step[d] = std::cos(step);
+    }
+  }
+};
+
+const StepTable& step_table() {
+  static const StepTable table;
+  return table;
 }
+const StepTable& kWarmStepTable = step_table();  // built at load time, not in a real-time call
 
 }  // namespace
 
@@ -57,11 +75,24 @@ double interpolate_sinc(std::span<const double> y, double x, int max_depth) noex
   }
   const double window_depth = static_cast<double>(depth) + 0.5;
   const double pi = std::numbers::pi;
-  const double step = pi / window_depth;
-  const double sin_step = std::sin(step), cos_step = std::cos(step);
+  double sin_step, cos_step;
+  if (depth <= StepTable::kMaxDepth) {
+    sin_step = step_table().sin_step[depth];
+    cos_step = step_table().cos_step[depth];
+  } else {
+    const double step = pi / window_depth;
+    sin_step = std::sin(step);
+    cos_step = std::cos(step);
+  }
   const double half_sin = 0.5 * std::sin(pi * (x - midleft));
-  return half_sum(y, midleft, -1, depth, pi * (x - midleft), half_sin, window_depth, sin_step, cos_step) +
-         half_sum(y, midright, +1, depth, pi * (midright - x), half_sin, window_depth, sin_step, cos_step);
+  // The two halves advance together: two independent recurrences keep the pipeline busy.
+  HalfSum left(midleft, pi * (x - midleft), half_sin, window_depth);
+  HalfSum right(midright, pi * (midright - x), half_sin, window_depth);
+  for (long n = 0; n < depth; ++n) {
+    left.add(y, -1, sin_step, cos_step);
+    right.add(y, +1, sin_step, cos_step);
+  }
+  return left.sum + right.sum;
 }
 
 RefinedPeak improve_maximum(std::span<const double> y, int ixmid, int max_depth) noexcept {
