@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lanes.h"
+
 namespace jali {
 
 namespace {
@@ -110,8 +112,15 @@ void FeatureExtractor::ingest(std::span<const float> samples) noexcept {
     const std::size_t n = std::min(kChunk, samples.size() - done);
     // Common case first: every sample finite and below the clipping level (NaN and Inf
     // fail the comparison), checked without branches, then copied as it is.
-    int ordinary = 1;
-    for (std::size_t i = 0; i < n; ++i) ordinary &= std::fabs(samples[done + i]) < 0.999f ? 1 : 0;
+    bool ordinary = n == kChunk;
+    if (ordinary) {
+      analysis::LaneMask all = {-1, -1, -1, -1};
+      for (std::size_t i = 0; i < kChunk; i += analysis::kLanes) {
+        const analysis::Lanes v = analysis::load_lanes(samples.data() + done + i);
+        all &= (v < 0.999f) & (v > -0.999f);
+      }
+      for (int j = 0; j < analysis::kLanes; ++j) ordinary = ordinary && all[j] != 0;
+    }
     if (ordinary) {
       input_.push(samples.subspan(done, n));
       continue;

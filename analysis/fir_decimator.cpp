@@ -1,6 +1,7 @@
 #include "fir_decimator.h"
 
 #include "kaiser.h"
+#include "lanes.h"
 
 #include <algorithm>
 #include <cmath>
@@ -40,7 +41,7 @@ FirDecimator::FirDecimator(int factor) : factor_(factor < 1 ? 1 : factor) {
   for (float& v : h_) v = static_cast<float>(v / sum);  // unit gain at DC
 }
 
-float FirDecimator::apply(std::span<const float> x) const noexcept {
+JALI_WIDE_VECTOR_CLONES float FirDecimator::apply(std::span<const float> x) const noexcept {
   // Eight independent partial sums so the compiler can vectorise without reassociating.
   float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   const std::size_t n = h_.size();

@@ -1,6 +1,7 @@
 #include "intensity_window.h"
 
 #include "kaiser.h"
+#include "lanes.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +15,7 @@ namespace {
 // vectorises without reassociating a reduction.
 constexpr int kLanes = 8, kFold = 256;
 
-double lane_sum(const float* xs, int lo, int hi) noexcept {
+JALI_WIDE_VECTOR_CLONES double lane_sum(const float* xs, int lo, int hi) noexcept {
   double sum = 0.0;
   int i = lo;
   while (i < hi) {
@@ -29,7 +30,7 @@ double lane_sum(const float* xs, int lo, int hi) noexcept {
 }
 
 // sum of w (x - m)^2 over [lo, hi)
-double lane_weighted_squares(const float* xs, const float* ws, float m, int lo, int hi) noexcept {
+JALI_WIDE_VECTOR_CLONES double lane_weighted_squares(const float* xs, const float* ws, float m, int lo, int hi) noexcept {
   double sum = 0.0;
   int i = lo;
   while (i < hi) {

@@ -1,8 +1,9 @@
 #include "real_fft.h"
 
+#include "lanes.h"
+
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -12,25 +13,9 @@ namespace jali::analysis {
 
 namespace {
 
-// Four floats processed as one value: GCC/Clang vector extension (SSE on x86-64, NEON on
-// ARM, scalar code elsewhere). Loads/stores by memcpy: no alignment is assumed.
-using Lanes = float __attribute__((vector_size(16)));
-constexpr int kLanes = 4;
-
-inline Lanes load4(const float* p) noexcept {
-  Lanes v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void store4(float* p, Lanes v) noexcept { std::memcpy(p, &v, sizeof v); }
-
-// Lane shuffles of two vectors (indices 0-3: a, 4-7: b).
-#if defined(__clang__)
-#define JALI_SHUFFLE(a, b, i0, i1, i2, i3) __builtin_shufflevector(a, b, i0, i1, i2, i3)
-#else
-using LaneMask = int __attribute__((vector_size(16)));
-#define JALI_SHUFFLE(a, b, i0, i1, i2, i3) __builtin_shuffle(a, b, LaneMask{i0, i1, i2, i3})
-#endif
+inline Lanes load4(const float* p) noexcept { return load_lanes(p); }
+inline void store4(float* p, Lanes v) noexcept { store_lanes(p, v); }
+#define JALI_SHUFFLE JALI_SHUFFLE_LANES
 
 inline Lanes reversed(Lanes a) noexcept { return JALI_SHUFFLE(a, a, 3, 2, 1, 0); }
 
