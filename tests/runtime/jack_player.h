@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -45,6 +46,14 @@ class JackPlayer {
     return n;
   }
   void play() { playing_.store(true, std::memory_order_release); }
+  // Starts playing in the first JACK cycle that sees `counter` >= `at_least` (e.g. a capture
+  // callback's sample count: the player runs before the clients it feeds in each cycle, so the
+  // file's first sample then lands at that capture index; tests predict the offset with it).
+  // `counter` must outlive the playback.
+  void play_when(const std::atomic<std::uint64_t>& counter, std::uint64_t at_least) {
+    start_at_.store(at_least, std::memory_order_relaxed);
+    start_counter_.store(&counter, std::memory_order_release);
+  }
   bool done() const { return position_.load(std::memory_order_acquire) >= samples_.size(); }
 
  private:
@@ -52,6 +61,9 @@ class JackPlayer {
     auto* self = static_cast<JackPlayer*>(self_ptr);
     auto* out = static_cast<float*>(jack_port_get_buffer(self->port_, frames));
     std::size_t pos = self->position_.load(std::memory_order_relaxed);
+    if (const auto* counter = self->start_counter_.load(std::memory_order_acquire);
+        counter != nullptr && counter->load(std::memory_order_acquire) >= self->start_at_.load(std::memory_order_relaxed))
+      self->playing_.store(true, std::memory_order_release);
     const bool playing = self->playing_.load(std::memory_order_acquire);
     for (jack_nframes_t i = 0; i < frames; ++i)
       out[i] = playing && pos < self->samples_.size() ? self->samples_[pos++] : 0.0f;
@@ -65,6 +77,8 @@ class JackPlayer {
   bool ok_ = false;
   std::atomic<bool> playing_{false};
   std::atomic<std::size_t> position_{0};
+  std::atomic<const std::atomic<std::uint64_t>*> start_counter_{nullptr};
+  std::atomic<std::uint64_t> start_at_{0};
 };
 
 }  // namespace jali::test
