@@ -129,7 +129,8 @@ int run_live(int argc, char** argv) {
   CLI::App app{"Lip sync from a capture device, phonemes recognized from it (or JSON lines on stdin)", "jali live"};
   std::string backend_name = "portaudio", device, phonemes_from = "recognizer", csv_path, jsonl_path,
               client_name = "jali";
-  double latency_ms = 40.0, deadline_ms = 2.0, fps = 60.0, seconds = 0.0, stats_interval = 0.0;
+  std::optional<double> latency_option;
+  double deadline_ms = 2.0, fps = 60.0, seconds = 0.0, stats_interval = 0.0;
   int rate = 0;
   std::size_t block = 256;
   app.add_option("--backend", backend_name, "portaudio or rtaudio");
@@ -148,7 +149,10 @@ int run_live(int argc, char** argv) {
   app.add_option("--profile", profiles, "profile per --osc destination: native, vmc, vmc1, arkit, arkit-osc, oculus, oculus-osc");
   app.add_option("--map", maps, "retargeting map file per --osc destination (overrides the profile's)");
   app.add_flag("--meter", meter, "show a live JA/LI and viseme meter on stderr");
-  app.add_option("--latency", latency_ms, "look-ahead L in ms")->check(CLI::Range(0.0, 10000.0));
+  app.add_option("--latency", latency_option,
+                 "look-ahead L in ms (default: 500 with the recognizer, whose events come ~130 ms after each "
+                 "phoneme's end; 40 otherwise)")
+      ->check(CLI::Range(0.0, 10000.0));
   app.add_option("--deadline", deadline_ms, "processing deadline D in ms")->check(CLI::Range(0.001, 10000.0));
   app.add_option("--fps", fps, "frames per second")->check(CLI::Range(1.0, 1000.0));
   auto* csv = app.add_option("--csv", csv_path, "per-frame CSV output");
@@ -163,6 +167,11 @@ int run_live(int argc, char** argv) {
     return app.exit(e);
   }
 
+  // The recognizer makes a phoneme known ~130 ms (p50) after its end, and the pipeline renders a
+  // frame once the phoneme after next is known: with a short look-ahead almost every frame
+  // would be computed before its phoneme arrived and stay neutral (docs/recognition.md has the
+  // sweep: 16 % frame agreement at 40 ms, 40 % at 500 ms, 47 % at 700 ms on the dev corpus).
+  const double latency_ms = latency_option.value_or(phonemes_from == "recognizer" ? 500.0 : 40.0);
   const jali::audio::AudioBackend backend = jali::audio::parse_backend(backend_name);
   jali::audio::CaptureConfig capture;
   capture.device = device;
