@@ -152,11 +152,18 @@ bool FeatureExtractor::frame_ready(std::int64_t k, bool at_end) const noexcept {
 
 void FeatureExtractor::pump(bool at_end) noexcept {
   // Decimated pitch signal: one FIR output per D input samples.
+  // Up to 8 outputs per call (the decimator overlaps the work of consecutive outputs).
+  const int D = decimator_.factor(), taps = decimator_.taps();
   for (;;) {
     const std::int64_t m = pitch_signal_.end();
     const std::int64_t first = decimator_.first_input(m);
-    if (input_.end() < first + decimator_.taps()) break;
-    pitch_signal_.push(decimator_.apply(input_.view(first, static_cast<std::size_t>(decimator_.taps()))));
+    const std::int64_t spare = input_.end() - (first + taps);
+    if (spare < 0) break;
+    constexpr int kBatch = 8;
+    const int count = static_cast<int>(std::min<std::int64_t>(kBatch, spare / D + 1));
+    float y[kBatch];
+    decimator_.apply(input_.view(first, static_cast<std::size_t>(D * (count - 1) + taps)), count, y);
+    pitch_signal_.push(std::span<const float>(y, static_cast<std::size_t>(count)));
   }
   // High-band sub-frames: sub-frame j covers samples [j H - T, (j + 1) H).
   const int H = hf_.hop();

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 namespace jali::analysis {
@@ -51,6 +52,45 @@ JALI_WIDE_VECTOR_CLONES float FirDecimator::apply(std::span<const float> x) cons
   float tail = 0.0f;
   for (; i < n; ++i) tail += h_[i] * x[i];
   return ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7])) + tail;
+}
+
+JALI_WIDE_VECTOR_CLONES void FirDecimator::apply(std::span<const float> x, int count, float* out) const noexcept {
+  // Four outputs at a time: each keeps apply()'s eight partial sums (one 8-float vector,
+  // lane j = acc[j]) in the same order, so its value is the same; the four sums are
+  // independent, so their additions overlap instead of waiting on each other.
+  using Eight = float __attribute__((vector_size(32)));
+  // (by reference: an 8-float vector returned by value would change the ABI without AVX)
+  const auto load8 = [](Eight& v, const float* p) { std::memcpy(&v, p, sizeof v); };
+  const std::size_t n = h_.size();
+  const std::size_t D = static_cast<std::size_t>(factor_);
+  int o = 0;
+  for (; o + 4 <= count; o += 4) {
+    const float* x0 = x.data() + static_cast<std::size_t>(o) * D;
+    const float *x1 = x0 + D, *x2 = x1 + D, *x3 = x2 + D;
+    Eight a0 = {}, a1 = {}, a2 = {}, a3 = {};
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      Eight h, v0, v1, v2, v3;
+      load8(h, h_.data() + i);
+      load8(v0, x0 + i);
+      load8(v1, x1 + i);
+      load8(v2, x2 + i);
+      load8(v3, x3 + i);
+      a0 += h * v0;
+      a1 += h * v1;
+      a2 += h * v2;
+      a3 += h * v3;
+    }
+    const float* xs[4] = {x0, x1, x2, x3};
+    const Eight* sums[4] = {&a0, &a1, &a2, &a3};
+    for (int k = 0; k < 4; ++k) {
+      float tail = 0.0f;
+      for (std::size_t t = i; t < n; ++t) tail += h_[t] * xs[k][t];
+      const Eight& a = *sums[k];
+      out[o + k] = ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7])) + tail;
+    }
+  }
+  for (; o < count; ++o) out[o] = apply(x.subspan(static_cast<std::size_t>(o) * D, n));
 }
 
 }  // namespace jali::analysis

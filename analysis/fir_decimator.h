@@ -26,6 +26,9 @@ class FirDecimator {
   }
   // x must hold taps() samples starting at first_input(m).
   float apply(std::span<const float> x) const noexcept;
+  // count consecutive outputs m0 .. m0 + count - 1 into out (the same values as apply());
+  // x must hold factor() * (count - 1) + taps() samples starting at first_input(m0).
+  void apply(std::span<const float> x, int count, float* out) const noexcept;
 
  private:
   int factor_ = 1;
