@@ -31,13 +31,15 @@
 // the live 40 ms stream is continuous (no step beyond the horizon stream's steepest or the slew
 // limit) and as far from the horizon output (mean |Δ|) as replay at 40 ms is.
 //
-// Xruns (a loaded machine: the dummy server runs without real-time priority): JACK then skips,
-// repeats or tears periods, so the captured stream is no longer the file at O. Then (1) replay
-// of the captured stream itself (gaps as silence, as the engine analyses them) must still match
-// every frame within the tolerance — the engine computed the same thing live; (2) against the
-// file replay, every frame emitted before the first differing sample reached the engine
-// (t_k + L < first difference) must match; the later ones may differ (running JA/LI
-// statistics carry any audio difference forward) and are counted and printed.
+// Xruns (a loaded machine: the dummy server runs without real-time priority): JACK may then
+// skip, repeat or tear periods, and the captured stream is no longer the file at O (often it
+// still is: the xrun fell in silence; then everything above applies unchanged). When it is not:
+// (1) replay of the captured stream itself (gaps as silence, as the engine analyses them) must
+// still match every frame within the tolerance, with the same look-ahead cost: the engine
+// computed live what replay computes; (2) against the file replay, every frame emitted before
+// the first differing sample reached the engine (t_k + L < first difference) must match; later
+// ones may differ (running JA/LI statistics carry any audio difference forward) and are counted
+// and printed. A click lost to an xrun is sent again (up to 5 times).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -246,21 +248,32 @@ void check_live_frames(audio::AudioBackend backend, const std::string& client_na
   // The capture path's own delay, in periods (RtAudio's is one period longer than PortAudio's):
   // a one-period click from a second player, started at a known capture index, shows where it
   // lands. The click stays in the captured stream; the replay signal holds it too.
-  JackPlayer click(std::vector<float>(kPeriod, 0.5f));
-  REQUIRE(click.ok());
-  REQUIRE(click.connect_to(client_name) == 2);
-  const std::uint64_t click_at = (tap.end.load(std::memory_order_acquire) / kPeriod + 4) * kPeriod;
-  click.play_when(tap.end, click_at);
-  REQUIRE(wait_until([&] { return tap.first_nonzero.load() >= 0 && click.done(); }, std::chrono::seconds(10)));
+  // Under load JACK may skip the click's period (an xrun): then another click, a few times.
+  std::vector<std::unique_ptr<JackPlayer>> clicks;  // kept connected (silent) to the end
+  std::uint64_t click_at = 0;
+  const std::uint64_t xruns_before_click = source->stats().xruns;
+  for (int attempt = 0; attempt < 5 && tap.first_nonzero.load() < 0; ++attempt) {
+    clicks.push_back(std::make_unique<JackPlayer>(std::vector<float>(kPeriod, 0.5f)));
+    JackPlayer& click = *clicks.back();
+    REQUIRE(click.ok());
+    REQUIRE(click.connect_to(client_name) == 2);
+    click_at = (tap.end.load(std::memory_order_acquire) / kPeriod + 4) * kPeriod;
+    click.play_when(tap.end, click_at);
+    wait_until([&] { return click.done() && tap.end.load() >= click_at + 16 * kPeriod; }, std::chrono::seconds(5));
+  }
+  REQUIRE(tap.first_nonzero.load() >= 0);
   const auto click_landed = static_cast<std::uint64_t>(tap.first_nonzero.load());
   REQUIRE(click_landed >= click_at);
   const std::uint64_t path_delay = click_landed - click_at;
   // Past the click (silence again), the tap looks for the file's first sample.
   REQUIRE(wait_until([&] { return tap.end.load() >= click_landed + 2 * kPeriod; }, std::chrono::seconds(5)));
   tap.first_nonzero.store(-1);
-  INFO(name << ": click started at " << click_at << ", landed at " << click_landed);
-  CHECK(path_delay % kPeriod == 0);
-  CHECK(path_delay <= 4 * kPeriod);
+  INFO(name << ": click started at " << click_at << ", landed at " << click_landed << " (" << clicks.size()
+            << " clicks)");
+  if (source->stats().xruns == xruns_before_click) {  // else JACK may have skipped or torn periods
+    CHECK(path_delay % kPeriod == 0);
+    CHECK(path_delay <= 4 * kPeriod);
+  }
 
   // The offset, fixed in advance (header comment, (b)): 8 periods from now, on the period grid.
   const std::uint64_t start_at = (tap.end.load(std::memory_order_acquire) / kPeriod + 8) * kPeriod;
@@ -364,28 +377,38 @@ void check_live_frames(audio::AudioBackend backend, const std::string& client_na
   CHECK(realtime.allocations == 0);
   CHECK(realtime.frees == 0);
   CHECK(realtime.locks == 0);
-  // Continuity at 40 ms, and the look-ahead costs live exactly what it costs in replay.
+  // Continuity at 40 ms.
   const PipelineConfig defaults;
   CHECK(live_step <= std::max(horizon_step, defaults.max_slew_per_second / defaults.fps) + kTolerance);
-  CHECK(std::fabs(small_vs_h_live.mean - small_vs_h_replay.mean) <= kTolerance);
 
+  const bool file_intact = first_difference == length;  // the captured stream is the file signal
   if (device.xruns == 0) {
+    CHECK(file_intact);
     CHECK(measured_offset == offset);
-    CHECK(first_difference == length);  // the captured stream is the file at the offset, bit for bit
     CHECK(device.gap_frames == 0);
+  }
+  if (file_intact) {
     CHECK(dh.max <= kTolerance);
     CHECK(ds.max <= kTolerance);
+    // The look-ahead costs live exactly what it costs in replay.
+    CHECK(std::fabs(small_vs_h_live.mean - small_vs_h_replay.mean) <= kTolerance);
   } else {
     WARN(name << ": the JACK server reported " << device.xruns
-              << " xruns (machine under load): frames compared against the captured stream, and against the file "
-                 "only up to the first differing sample");
+              << " xruns (machine under load) and the captured stream differs from the file signal: frames "
+                 "compared against replay of the captured stream, and against the file only up to the first "
+                 "differing sample");
     const StreamPair same_audio = replay(captured, rate, horizon, phonemes, release);
     const FrameDiff ch = compare(got.horizon, same_audio.horizon);
     const FrameDiff cs = compare(got.small, same_audio.small);
+    const FrameDiff cost_live = compare(got.small, same_audio.horizon);
+    const FrameDiff cost_replay = compare(same_audio.small, same_audio.horizon);
     print_diff(name, "live vs replay of capture, horizon", ch);
     print_diff(name, "live vs replay of capture, 40 ms", cs);
     CHECK(ch.max <= kTolerance);
     CHECK(cs.max <= kTolerance);
+    CHECK(got.horizon.size() == same_audio.horizon.size());
+    CHECK(got.small.size() == same_audio.small.size());
+    CHECK(std::fabs(cost_live.mean - cost_replay.mean) <= kTolerance);
     // A frame emitted before the first differing sample reached the engine cannot depend on it.
     const double t_diff = static_cast<double>(first_difference) / rate;
     auto unaffected = [&](const FrameDiff& d, double latency) {
