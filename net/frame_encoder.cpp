@@ -1,6 +1,6 @@
 #include "net/frame_encoder.h"
 
-#include "runtime/input_error.h"
+#include "net/input_error.h"
 
 namespace jali::net {
 namespace {

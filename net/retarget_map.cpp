@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "runtime/input_error.h"
+#include "net/input_error.h"
 
 namespace jali::net {
 namespace {

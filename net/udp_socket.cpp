@@ -12,7 +12,7 @@
 #include <cstring>
 #include <utility>
 
-#include "runtime/input_error.h"
+#include "net/input_error.h"
 
 namespace jali::net {
 
@@ -122,6 +122,11 @@ UdpSocket UdpSocket::bound(const Endpoint& local) {
   if (::bind(s.fd_, reinterpret_cast<const sockaddr*>(&local.addr), local.len) != 0)
     throw InputError("cannot listen on " + local.to_string() + ": " + std::strerror(errno));
   return s;
+}
+
+bool UdpSocket::set_receive_buffer(std::size_t bytes) noexcept {
+  const int size = bytes > static_cast<std::size_t>(INT32_MAX / 2) ? INT32_MAX / 2 : static_cast<int>(bytes);
+  return setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &size, sizeof size) == 0;
 }
 
 Endpoint UdpSocket::local_endpoint() const {
