@@ -4,6 +4,7 @@
 #include <netinet/in.h>
 
 #include <cstring>
+#include <stdexcept>
 
 namespace jali::net {
 
@@ -17,12 +18,20 @@ ListenerConfig ListenerConfig::loopback(std::uint16_t port) {
   return c;
 }
 
-OscListener::OscListener(ListenerConfig config, IngestSink& sink)
+OscListener::OscListener(ListenerConfig config, IngestSink& sink, bool start_thread)
     : socket_(UdpSocket::bound(config.local)),
       local_(socket_.local_endpoint()),
       sink_(sink),
       buffer_(config.max_packet + 1),  // one spare byte: a datagram that fills it is oversized
       max_packet_(config.max_packet) {
+  // Best effort: a smaller buffer only means a shorter burst survives a descheduled thread.
+  if (config.receive_buffer > 0) socket_.set_receive_buffer(config.receive_buffer);
+  if (start_thread) start();
+}
+
+void OscListener::start() {
+  if (started_) throw std::logic_error("OscListener::start: already started");
+  started_ = true;
   thread_ = std::thread([this] { run(); });
 }
 

@@ -20,6 +20,7 @@ inline constexpr std::uint16_t kIngestDefaultPort = 39571;
 struct ListenerConfig {
   Endpoint local;                  // where to listen; see loopback(port)
   std::size_t max_packet = 4096;   // bytes; larger datagrams are dropped as oversized
+  std::size_t receive_buffer = 0;  // socket receive buffer in bytes (0: the system default)
 
   static ListenerConfig loopback(std::uint16_t port);  // 127.0.0.1:port (0 = any free port)
 };
@@ -28,11 +29,14 @@ class OscListener {
  public:
   // Binds and starts the thread; sink is called on that thread and must outlive the listener.
   // Throws jali::InputError when the address cannot be bound.
-  OscListener(ListenerConfig config, IngestSink& sink);
+  OscListener(ListenerConfig config, IngestSink& sink) : OscListener(config, sink, true) {}
+  // As above; start_thread false: bound only (datagrams wait in the socket) until start().
+  OscListener(ListenerConfig config, IngestSink& sink, bool start_thread);
   ~OscListener();  // stop()
   OscListener(const OscListener&) = delete;
   OscListener& operator=(const OscListener&) = delete;
 
+  void start();          // starts the thread; throws std::logic_error if it ever ran
   void stop() noexcept;  // blocks until the thread has exited (at most ~50 ms); idempotent
   const IngestCounters& counters() const noexcept { return counters_; }
   Endpoint local_endpoint() const { return local_; }  // the bound address (real port)
@@ -46,6 +50,7 @@ class OscListener {
   std::size_t max_packet_;
   IngestCounters counters_;
   std::atomic<bool> stop_{false};
+  bool started_ = false;  // control thread
   std::thread thread_;
 };
 

@@ -47,6 +47,9 @@ class UdpSocket {
   bool valid() const noexcept { return fd_ >= 0; }
   int fd() const noexcept { return fd_; }
   Endpoint local_endpoint() const;
+  // SO_RCVBUF: how many bytes of datagrams the kernel keeps while the owner is not reading
+  // (Linux doubles the value and caps it at net.core.rmem_max). False if refused.
+  bool set_receive_buffer(std::size_t bytes) noexcept;
 
   // Non-blocking; never waits.
   SendResult send_to(std::span<const std::byte> datagram, const Endpoint& to) noexcept;

@@ -34,6 +34,36 @@ struct PhonemeSpan {
   bool pause = false;
 };
 
+// A JA or LI override over the source value (audio-driven curve or default). A change crossfades
+// with a smoothstep from the value shown at t0 to the new goal (the override, or the source on
+// release), so the field never jumps; before any change the goal applies as it is.
+class OverrideBlend {
+ public:
+  OverrideBlend(std::optional<float> initial, double ramp) : target_(initial), ramp_(ramp) {}
+  void set(std::optional<float> target, double t0, float shown) noexcept {
+    target_ = target;
+    t0_ = t0;
+    from_ = shown;
+  }
+  float value(double t, float source) const noexcept {
+    const float goal = target_.value_or(source);
+    if (t >= t0_ + ramp_) return goal;
+    if (t <= t0_) return from_;
+    const double u = (t - t0_) / ramp_;
+    return static_cast<float>(from_ + (goal - from_) * (u * u * (3.0 - 2.0 * u)));
+  }
+
+ private:
+  std::optional<float> target_;
+  double t0_ = -std::numeric_limits<double>::infinity();
+  float from_ = 0.0f;
+  double ramp_;
+};
+
+bool valid_field_value(std::optional<float> v) {
+  return !v || (std::isfinite(*v) && *v >= 0.0f && *v <= 1.0f);
+}
+
 }  // namespace
 
 struct VoicePipeline::Impl {
@@ -43,7 +73,9 @@ struct VoicePipeline::Impl {
         features(feature_config(c)),
         coarticulator(c.model, table, c.max_pending_phonemes),
         ja(initial_ja(c), c.jali_ramp),
-        li(initial_li(c), c.jali_ramp) {
+        li(initial_li(c), c.jali_ramp),
+        ja_control(c.ja_override, c.jali_ramp),
+        li_control(c.li_override, c.jali_ramp) {
     feature_scratch.resize(features.max_frames(kChunk) + features.max_flush_frames());
     key_scratch.resize(64);
     phonemes.resize(c.max_pending_phonemes + 1);
@@ -158,13 +190,23 @@ struct VoicePipeline::Impl {
   bool compute(std::uint64_t k, Frame& f) noexcept {
     const double t = frame_time(k);
     const bool field_final = advance_field(t);
-    const float ja_now = config.ja_override.value_or(ja.value(t));
-    const float li_now = config.li_override.value_or(li.value(t));
+    const float ja_now = ja_control.value(t, ja.value(t));
+    const float li_now = li_control.value(t, li.value(t));
     f = Frame{};
     f.index = k;
     f.stream = config.stream_id;
     const bool model_final = coarticulator.sample(MediaTime{t}, ja_now, li_now, f);
     return field_final && model_final;
+  }
+
+  // A live override change starts at the last released frame (what the face shows now); before
+  // the first frame there is nothing to blend from, so it applies at once.
+  void change_override(OverrideBlend& blend, std::optional<float> v, bool jaw_field) noexcept {
+    if (!have_previous) {
+      blend.set(v, -std::numeric_limits<double>::infinity(), 0.0f);
+      return;
+    }
+    blend.set(v, frame_time(next_frame - 1), jaw_field ? previous.ja : previous.li);
   }
 
   // Continuity: limit how far a channel moves from the previous released frame.
@@ -188,6 +230,8 @@ struct VoicePipeline::Impl {
   StreamingCoarticulator coarticulator;
   std::optional<JaliEstimator> estimator;
   FieldRamp ja, li;
+  OverrideBlend ja_control, li_control;
+  bool muted = false;
 
   std::vector<FeatureFrame> feature_scratch;
   std::vector<JaliKey> key_scratch;  // ring of polled keys not yet reached by the frames
@@ -281,6 +325,10 @@ std::size_t VoicePipeline::pull_frames(std::span<Frame> out) noexcept {
       if (!p.config.latency && !p.finished) break;  // offline: wait until nothing can change it
       ++p.counters.provisional_frames;
     }
+    if (p.muted) {
+      f.visemes = {};
+      f.jaw = 0.0f;
+    }
     p.limit_slew(f);
     p.previous = f;
     p.have_previous = true;
@@ -291,6 +339,31 @@ std::size_t VoicePipeline::pull_frames(std::span<Frame> out) noexcept {
   }
   return n;
 }
+
+bool VoicePipeline::set_ja_override(std::optional<float> value) noexcept {
+  if (!valid_field_value(value)) return false;
+  impl_->change_override(impl_->ja_control, value, true);
+  return true;
+}
+
+bool VoicePipeline::set_li_override(std::optional<float> value) noexcept {
+  if (!valid_field_value(value)) return false;
+  impl_->change_override(impl_->li_control, value, false);
+  return true;
+}
+
+bool VoicePipeline::set_latency(double seconds) noexcept {
+  Impl& p = *impl_;
+  if (!p.config.latency || !(seconds >= 0.0 && seconds <= 10.0)) return false;
+  p.config.latency = seconds;
+  return true;
+}
+
+std::optional<double> VoicePipeline::latency() const noexcept { return impl_->config.latency; }
+
+void VoicePipeline::set_muted(bool muted) noexcept { impl_->muted = muted; }
+
+bool VoicePipeline::muted() const noexcept { return impl_->muted; }
 
 MediaTime VoicePipeline::audio_time() const noexcept { return MediaTime{impl_->audio_seconds()}; }
 

@@ -31,8 +31,8 @@ struct PipelineConfig {
   // stats = Global and fixed_keys set. Not audio-driven: constant ja_default / li_default.
   StatsMode stats = StatsMode::Running;
   std::span<const JaliKey> fixed_keys;  // stats == Global: in time order; must outlive the pipeline
-  std::optional<float> ja_override;     // animator overrides win over any source
-  std::optional<float> li_override;
+  std::optional<float> ja_override;     // animator overrides win over any source (from frame 0;
+  std::optional<float> li_override;     // live changes: set_ja_override / set_li_override)
   bool audio_driven_jali = true;  // false: JA/LI constant (the defaults below, or the overrides)
   float ja_default = 0.333f;      // paper Fig. 4
   float li_default = 0.5f;
@@ -83,6 +83,28 @@ class VoicePipeline {
   // Writes the frames released so far (in order) into `out`; returns how many. Frames not
   // taken stay queued for the next call.
   std::size_t pull_frames(std::span<Frame> out) noexcept;
+
+  // Live controls (docs/engine.md, "Live controls"). The owning thread, between pull_frames
+  // calls; none allocates. They change only frames not released yet, so output stays in order.
+  //
+  // JA/LI override 0..1, or std::nullopt to release it (back to the audio-driven or default
+  // value). Takes effect from the last released frame as a smoothstep crossfade lasting
+  // jali_ramp seconds: frame k+1 already moves, the override is reached jali_ramp later, no jump.
+  // False (nothing changed): a value outside 0..1 or not finite.
+  bool set_ja_override(std::optional<float> value) noexcept;
+  bool set_li_override(std::optional<float> value) noexcept;
+  // Look-ahead L for the frames not released yet. False (nothing changed): outside 0..10 s, or an
+  // offline pipeline. No frame is re-emitted or skipped: a larger L holds the next frames back
+  // until the audio reaches t_k + L_new (the output pauses for about the difference); a smaller
+  // L releases the frames that are now due at once (a burst on the next pull).
+  bool set_latency(double seconds) noexcept;
+  std::optional<double> latency() const noexcept;
+  // Muted: released frames are neutral - every viseme 0, jaw 0 (JA/LI keep their values: they are
+  // the style, not a shape) - reached through the slew limit (max_slew_per_second, ~2 frames at
+  // 60 fps), so muting and unmuting fade rather than jump. Audio and phonemes keep being consumed
+  // and media time advances, so unmuting resumes in sync with the speech.
+  void set_muted(bool muted) noexcept;
+  bool muted() const noexcept;
 
   // Media time of the audio pushed so far (samples / rate, gaps included).
   MediaTime audio_time() const noexcept;

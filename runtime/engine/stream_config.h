@@ -15,6 +15,7 @@ struct StreamConfig {
   double ring_seconds = 1.0;         // audio buffered between the audio thread and the worker
   std::size_t min_block_frames = 32; // smallest audio block expected (sizes the ring's headers)
   std::size_t phoneme_capacity = 1024;  // ingest queue bound (events)
+  std::size_t control_capacity = 64;    // live-control queue bound (controls between two wakes)
   int worker = -1;                   // owning worker; -1: round robin by stream index
 };
 

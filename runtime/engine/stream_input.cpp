@@ -3,9 +3,10 @@
 namespace jali::engine {
 
 StreamInput::StreamInput(std::uint32_t id, int sample_rate, rt::AudioRingConfig ring,
-                         std::size_t phoneme_capacity, Wakeup& worker_wakeup)
+                         std::size_t phoneme_capacity, std::size_t control_capacity,
+                         Wakeup& worker_wakeup)
     : id_(id), sample_rate_(sample_rate), ring_(ring), phonemes_(phoneme_capacity),
-      worker_wakeup_(worker_wakeup) {}
+      controls_(control_capacity), worker_wakeup_(worker_wakeup) {}
 
 bool StreamInput::push_audio(std::span<const float> mono, std::uint64_t first_sample,
                              std::int64_t arrival_ns) noexcept {
@@ -23,6 +24,12 @@ audio::BlockCallback StreamInput::block_callback() noexcept {
 
 bool StreamInput::push_phoneme(const PhonemeEvent& event, std::uint64_t release_sample) noexcept {
   const bool ok = phonemes_.try_push(TimedPhoneme{event, release_sample});
+  if (ok) worker_wakeup_.ring();
+  return ok;
+}
+
+bool StreamInput::push_control(const StreamControl& control) noexcept {
+  const bool ok = controls_.try_push(control);
   if (ok) worker_wakeup_.ring();
   return ok;
 }

@@ -7,6 +7,8 @@
 //                 A block that does not fit is dropped and counted; the gap it leaves in the
 //                 stream's sample indices advances media time (later phonemes keep their place).
 //   push_phoneme - any ingest thread (bounded queue; full = dropped and counted).
+//   push_control - any thread: a live control (JA/LI override, latency, mute) the worker applies
+//                 between two frames (bounded queue; full = dropped and counted).
 //   end_of_input - the audio producer, after its last push_audio: the stream then finishes
 //                 (everything pending becomes final) once the worker has taken all of it.
 //   in_flight_frames / set_consumption_listener - for producers that may wait (file replay as
@@ -18,7 +20,9 @@
 
 #include "coarticulation/phoneme.h"
 #include "runtime/audio/audio_source.h"
+#include "runtime/engine/control_queue.h"
 #include "runtime/engine/phoneme_queue.h"
+#include "runtime/engine/stream_control.h"
 #include "runtime/engine/wakeup.h"
 #include "runtime/rt/spsc_audio_ring.h"
 
@@ -28,7 +32,7 @@ class StreamInput {
  public:
   // Control thread (the engine makes these). `worker_wakeup` is the owning worker's doorbell.
   StreamInput(std::uint32_t id, int sample_rate, rt::AudioRingConfig ring, std::size_t phoneme_capacity,
-              Wakeup& worker_wakeup);
+              std::size_t control_capacity, Wakeup& worker_wakeup);
   StreamInput(const StreamInput&) = delete;
   StreamInput& operator=(const StreamInput&) = delete;
 
@@ -43,6 +47,9 @@ class StreamInput {
 
   // Any ingest thread. release_sample: see TimedPhoneme (0 = use on arrival). False: dropped.
   bool push_phoneme(const PhonemeEvent& event, std::uint64_t release_sample = 0) noexcept;
+  // Any thread. Never blocks; false: dropped (queue full). The value is checked by the worker
+  // (out of range: rejected and counted in StreamStats::controls_rejected).
+  bool push_control(const StreamControl& control) noexcept;
 
   // Audio producer, after its last block. `now_ns`: when it ended (steady_clock).
   void end_of_input(std::int64_t now_ns) noexcept;
@@ -56,6 +63,7 @@ class StreamInput {
 
   const rt::SpscAudioRing& ring() const noexcept { return ring_; }
   const PhonemeQueue& phonemes() const noexcept { return phonemes_; }
+  const ControlQueue& controls() const noexcept { return controls_; }
 
  private:
   friend class Worker;
@@ -64,6 +72,7 @@ class StreamInput {
   int sample_rate_;
   rt::SpscAudioRing ring_;
   PhonemeQueue phonemes_;
+  ControlQueue controls_;
   Wakeup& worker_wakeup_;
   std::atomic<Wakeup*> listener_{nullptr};
   std::atomic<std::uint64_t> consumed_frames_{0};  // worker-written

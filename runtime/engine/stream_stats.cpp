@@ -27,6 +27,10 @@ StreamStats EngineStats::total() const {
     t.phonemes_rejected += s.phonemes_rejected;
     t.phonemes_late += s.phonemes_late;
     t.nonfinite_samples += s.nonfinite_samples;
+    t.controls_queued += s.controls_queued;
+    t.controls_dropped += s.controls_dropped;
+    t.controls_applied += s.controls_applied;
+    t.controls_rejected += s.controls_rejected;
     t.latency_max_ns = std::max(t.latency_max_ns, s.latency_max_ns);
     t.latency_p50_ns = std::max(t.latency_p50_ns, s.latency_p50_ns);
     t.latency_p99_ns = std::max(t.latency_p99_ns, s.latency_p99_ns);

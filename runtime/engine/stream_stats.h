@@ -12,7 +12,7 @@ struct StreamStats {
   int worker = 0;
   int sample_rate = 0;
   double fps = 0.0;
-  double latency_seconds = 0.0;   // L, look-ahead
+  double latency_seconds = 0.0;   // L, look-ahead in force (live controls may have changed it)
   double deadline_seconds = 0.0;  // D
   bool finished = false;          // end of input seen and every frame emitted
 
@@ -32,6 +32,11 @@ struct StreamStats {
   std::uint64_t phonemes_rejected = 0; // by the pipeline (out of order, overlapping, invalid)
   std::uint64_t phonemes_late = 0;     // arrived after frames they would have shaped were out
   std::uint64_t nonfinite_samples = 0;
+  std::uint64_t controls_queued = 0;   // live controls accepted by the control queue
+  std::uint64_t controls_dropped = 0;  // control queue full
+  std::uint64_t controls_applied = 0;  // by the worker
+  std::uint64_t controls_rejected = 0; // value out of range (nothing changed)
+  bool muted = false;
   std::int64_t latency_max_ns = 0;     // emit - audio arrival
   double latency_mean_ns = 0.0;
   std::int64_t latency_p50_ns = 0;     // histogram bucket upper bounds (within 19 %)

@@ -25,13 +25,14 @@ EngineStream::EngineStream(std::uint32_t id, const StreamConfig& cfg, int worker
       worker(worker_index),
       input(id, cfg.pipeline.sample_rate,
             rt::ring_config_for(cfg.pipeline.sample_rate, cfg.ring_seconds, cfg.min_block_frames),
-            cfg.phoneme_capacity, worker_wakeup),
+            cfg.phoneme_capacity, cfg.control_capacity, worker_wakeup),
       pipeline(with_id(cfg.pipeline, id)),
       clock(cfg.pipeline.sample_rate),
       horizon(pipeline.horizon()),
       deadline_ns(static_cast<std::int64_t>(std::llround(cfg.deadline_seconds * 1e9))),
       held(cfg.phoneme_capacity) {
   config.pipeline.stream_id = id;
+  counters.latency_us.store(std::llround(cfg.pipeline.latency.value_or(0.0) * 1e6), std::memory_order_relaxed);
 }
 
 Worker::Worker(int index, std::vector<EngineStream*> streams, std::vector<sinks::SinkRunner*> sinks,
@@ -85,6 +86,37 @@ void Worker::take_phonemes(EngineStream& s) noexcept {
   }
 }
 
+void Worker::take_controls(EngineStream& s) noexcept {
+  StreamControl c;
+  bool any = false;
+  while (s.input.controls_.try_pop(c)) {
+    auto& n = apply(s, c) ? s.counters.controls_applied : s.counters.controls_rejected;
+    n.store(n.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    any = true;
+  }
+  // A shorter look-ahead may have made frames due right now.
+  if (any) emit(s);
+}
+
+bool Worker::apply(EngineStream& s, const StreamControl& c) noexcept {
+  VoicePipeline& p = s.pipeline;
+  switch (c.kind) {
+    case StreamControlKind::JawOverride:
+      return p.set_ja_override(c.release ? std::nullopt : std::optional<float>(c.value));
+    case StreamControlKind::LipOverride:
+      return p.set_li_override(c.release ? std::nullopt : std::optional<float>(c.value));
+    case StreamControlKind::Latency:
+      if (!p.set_latency(c.value)) return false;
+      s.counters.latency_us.store(std::llround(static_cast<double>(c.value) * 1e6), std::memory_order_relaxed);
+      return true;
+    case StreamControlKind::Mute:
+      p.set_muted(c.value != 0.0f);
+      s.counters.muted.store(p.muted(), std::memory_order_relaxed);
+      return true;
+  }
+  return false;
+}
+
 void Worker::release_due(EngineStream& s, bool all) noexcept {
   const std::size_t cap = s.held.size();
   bool pushed = false;
@@ -106,7 +138,7 @@ namespace {
 std::uint64_t frame_release_sample(const EngineStream& s, std::uint64_t k) noexcept {
   const double rate = s.config.pipeline.sample_rate;
   const double t = static_cast<double>(k) / s.config.pipeline.fps;
-  const double latency = s.config.pipeline.latency.value_or(0.0);
+  const double latency = s.pipeline.latency().value_or(0.0);  // live controls may change it
   auto released = [&](std::uint64_t n) {
     const double end = static_cast<double>(n) / rate;
     return !(t >= end) && !(t + latency > end);
@@ -196,6 +228,7 @@ void Worker::service(EngineStream& s) noexcept {
   // Read the end flag before draining: every block pushed before end_of_input() is then
   // visible below, so "ended and the ring is empty" really means all audio was taken.
   const bool ended = s.input.ended_.load(std::memory_order_acquire);
+  take_controls(s);
   take_phonemes(s);
   release_due(s, false);
   bool consumed = false;
@@ -204,7 +237,9 @@ void Worker::service(EngineStream& s) noexcept {
     if (chunk.frames == 0) break;
     consumed = true;
     // Phonemes queued before this chunk was pushed are visible now (the ring's acquire): take
-    // them first, so a replayed phoneme is never late because of thread timing.
+    // them first, so a replayed phoneme is never late because of thread timing. Controls sent
+    // meanwhile apply from here on (between two frames).
+    take_controls(s);
     take_phonemes(s);
     s.arrival_ns = chunk.arrival_ns;
     const rt::ClockUpdate update = s.clock.observe(chunk.first_sample, chunk.frames, chunk.arrival_ns);
@@ -223,6 +258,7 @@ void Worker::service(EngineStream& s) noexcept {
 
 void Worker::finish(EngineStream& s, std::int64_t arrival_ns) noexcept {
   if (s.finished) return;
+  take_controls(s);
   take_phonemes(s);
   release_due(s, true);
   s.arrival_ns = arrival_ns;

@@ -1,8 +1,9 @@
 #pragma once
 // An engine worker: one thread that owns a set of streams and runs their pipelines.
 //
-// Per wake (its doorbell rings when audio, a phoneme or end-of-input arrives, or on stop) it
-// services each of its streams inside a rt::RealtimeScope: phonemes from the ingest queue go to
+// Per wake (its doorbell rings when audio, a phoneme, a control or end-of-input arrives, or on
+// stop) it services each of its streams inside a rt::RealtimeScope: live controls are applied
+// to the pipeline first and again before every audio chunk (so between two frames); phonemes from the ingest queue go to
 // a held list; audio chunks from the ring go through the stream's clock (gaps become push_gap,
 // repeated samples are skipped) into the pipeline, split exactly at the release sample of each
 // held phoneme and at the sample that releases the next frame (t_k + L), so every frame is
@@ -39,6 +40,10 @@ struct StreamCounters {
   std::atomic<std::uint64_t> phonemes_rejected{0};
   std::atomic<std::uint64_t> phonemes_late{0};
   std::atomic<std::uint64_t> nonfinite_samples{0};
+  std::atomic<std::uint64_t> controls_applied{0};
+  std::atomic<std::uint64_t> controls_rejected{0};
+  std::atomic<std::int64_t> latency_us{0};  // the look-ahead in force (live controls change it)
+  std::atomic<bool> muted{false};
   std::atomic<std::int64_t> latency_max_ns{0};
   std::atomic<std::int64_t> latency_sum_ns{0};
   std::atomic<bool> finished{false};
@@ -87,6 +92,8 @@ class Worker {
   void run() noexcept;
   void service(EngineStream& s) noexcept;
   void take_phonemes(EngineStream& s) noexcept;
+  void take_controls(EngineStream& s) noexcept;
+  bool apply(EngineStream& s, const StreamControl& c) noexcept;
   void release_due(EngineStream& s, bool all) noexcept;
   void feed_audio(EngineStream& s, std::span<const float> samples) noexcept;
   void feed_gap(EngineStream& s, std::uint64_t samples) noexcept;

@@ -1,7 +1,11 @@
 // Real-time safety, proven with rt's counting harness (realtime_interposer.cpp in this binary):
 // after warm-up, the audio thread and the engine worker make zero allocations, frees and lock
-// acquisitions over a whole utterance.
+// acquisitions over a whole utterance - also while live controls (JA/LI overrides and releases,
+// latency changes, mute) arrive from another thread and the worker applies them.
 #include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <array>
 #include <thread>
 
 #include "engine_test_support.h"
@@ -34,9 +38,22 @@ TEST_CASE("audio thread and engine worker neither allocate, free nor lock after 
     const auto& samples = u.clip.samples;
     std::size_t next_phoneme = 0;
     std::size_t pos = 0;
+    // Live controls, sent by "ingest" (outside any scope) spread over the measured part; the
+    // worker applies them inside its scope.
+    const std::array<engine::StreamControl, 8> controls = {
+        engine::StreamControl::jaw(0.8f),          engine::StreamControl::lip(0.2f),
+        engine::StreamControl::latency(0.08),      engine::StreamControl::mute(true),
+        engine::StreamControl::jaw_release(),      engine::StreamControl::mute(false),
+        engine::StreamControl::latency(0.02),      engine::StreamControl::lip_release()};
+    std::size_t next_control = 0, blocks = 0;
+    const std::size_t warmup = static_cast<std::size_t>(0.3 * u.clip.sample_rate);
+    const std::size_t control_every = std::max<std::size_t>(1, (samples.size() - warmup) / block / (controls.size() + 2));
+    bool send_controls = false;
     auto feed = [&](std::size_t until) {
       while (pos < until) {
         const std::size_t n = std::min(block, until - pos);
+        if (send_controls && ++blocks % control_every == 0 && next_control < controls.size())
+          REQUIRE(in.push_control(controls[next_control++]));
         while (next_phoneme < u.speech.phonemes.size() &&
                u.speech.phonemes[next_phoneme].end.seconds * u.clip.sample_rate < double(pos + n)) {
           in.push_phoneme(u.speech.phonemes[next_phoneme], 0);
@@ -56,6 +73,7 @@ TEST_CASE("audio thread and engine worker neither allocate, free nor lock after 
     feed(static_cast<std::size_t>(0.3 * u.clip.sample_rate));
     std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the worker is idle again
     rt::reset_realtime_counters();
+    send_controls = true;
     feed(samples.size());
     while (next_phoneme < u.speech.phonemes.size()) in.push_phoneme(u.speech.phonemes[next_phoneme++], 0);
     in.end_of_input(rt::steady_now_ns());
@@ -73,8 +91,12 @@ TEST_CASE("audio thread and engine worker neither allocate, free nor lock after 
     CHECK(s.frames == sink.check(0).frames);
     CHECK(sink.check(0).index_breaks == 0);
     CHECK(s.audio_blocks_dropped == 0);
-    std::printf("\nrealtime %s: %llu scopes after warm-up, %llu allocations, %llu frees, %llu locks\n", name.c_str(),
-                static_cast<unsigned long long>(c.scopes), static_cast<unsigned long long>(c.allocations),
+    CHECK(s.controls_applied == next_control);
+    CHECK(next_control == controls.size());
+    CHECK(s.controls_rejected == 0);
+    std::printf("\nrealtime %s: %llu scopes after warm-up, %zu live controls, %llu allocations, %llu frees, %llu locks\n",
+                name.c_str(),
+                static_cast<unsigned long long>(c.scopes), next_control, static_cast<unsigned long long>(c.allocations),
                 static_cast<unsigned long long>(c.frees), static_cast<unsigned long long>(c.locks));
   }
 }

@@ -1,0 +1,374 @@
+// OSC ingest into a running Engine, driven by a real third-party sender: liblo's `oscsend`
+// (Debian liblo-tools). Phoneme events shape the output, JA/LI overrides take over the fields
+// and release them, mute gives neutral frames; mistyped packets, unknown streams and packets to
+// another interface change nothing and move their counters.
+#include <catch2/catch.hpp>
+
+#include <ifaddrs.h>
+#include <netinet/in.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <thread>
+
+#include "engine_test_support.h"
+#include "net/input_error.h"
+#include "net/net_test_support.h"
+#include "net/ingest.h"
+#include "net/osc_writer.h"
+#include "runtime/engine/osc_ingest.h"
+#include "runtime/rt/wall_clock.h"
+
+using namespace jali;
+using namespace jali::test;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr auto kMBP = static_cast<std::size_t>(Viseme::MBP);
+constexpr auto kAh = static_cast<std::size_t>(Viseme::Ah);
+
+int oscsend(std::uint16_t port, const std::vector<std::string>& args) {
+  std::vector<std::string> argv{"oscsend", "127.0.0.1", std::to_string(port)};
+  argv.insert(argv.end(), args.begin(), args.end());
+  net::test::Child c(argv, net::test::temp_path("oscsend_engine"));
+  return c.wait(5000ms);
+}
+
+engine::StreamConfig stream_config(int rate, double latency) {
+  engine::StreamConfig sc;
+  sc.pipeline.sample_rate = rate;
+  sc.pipeline.latency = latency;
+  return sc;
+}
+
+engine::OscIngestConfig any_port() {
+  engine::OscIngestConfig c;
+  c.listen = "127.0.0.1:0";
+  return c;
+}
+
+// Pushes samples [from, to) of `audio` in device-sized blocks and waits until the worker has
+// taken all of them (so every frame that audio releases is out before the caller goes on).
+void push_until(engine::StreamInput& in, const std::vector<float>& audio, std::size_t& pos, std::size_t to) {
+  constexpr std::size_t kBlock = 256;
+  to = std::min(to, audio.size());
+  while (pos < to) {
+    const std::size_t n = std::min(kBlock, to - pos);
+    while (!in.push_audio(std::span<const float>(audio).subspan(pos, n), pos, rt::steady_now_ns()))
+      std::this_thread::yield();
+    pos += n;
+  }
+  while (in.in_flight_frames() > 0) std::this_thread::sleep_for(1ms);
+}
+
+engine::StreamStats stream_stats(const engine::Engine& e) { return e.stats().streams.at(0); }
+
+std::uint64_t frames_out(const engine::Engine& e) { return stream_stats(e).frames; }
+
+// Runs `audio` with `phonemes` (pushed up front) through one stream, no controls: the reference.
+std::vector<Frame> reference_frames(const std::vector<float>& audio, int rate, double latency,
+                                    const std::vector<PhonemeEvent>& phonemes) {
+  engine::Engine e;
+  e.add_stream(stream_config(rate, latency));
+  sinks::MemorySink sink;
+  e.add_sink(sink);
+  e.start();
+  for (const auto& p : phonemes) e.input(0).push_phoneme(p, 0);
+  std::size_t pos = 0;
+  push_until(e.input(0), audio, pos, audio.size());
+  e.input(0).end_of_input(rt::steady_now_ns());
+  REQUIRE(e.wait_finished(30s));
+  e.stop();
+  return sink.frames(0);
+}
+
+float max_over(const std::vector<Frame>& frames, std::size_t viseme, double from, double to) {
+  float m = 0.0f;
+  for (const Frame& f : frames)
+    if (f.t.seconds >= from && f.t.seconds <= to) m = std::max(m, f.visemes[viseme]);
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("oscsend phoneme events reach a running engine: MBP rises around the sent M", "[osc_ingest][oscsend]") {
+  const int rate = 16000;
+  const std::vector<float> silence(static_cast<std::size_t>(2.0 * rate), 0.0f);
+  engine::Engine e;
+  e.add_stream(stream_config(rate, 0.2));
+  sinks::MemorySink sink;
+  e.add_sink(sink);
+  engine::OscIngest ingest(any_port(), e);
+  const std::uint16_t port = ingest.port();
+  CHECK(ingest.description() == "OSC ingest on 127.0.0.1:" + std::to_string(port));
+  e.start();
+  ingest.start();
+  // ARPAbet with stress digits, as an aligner writes them, some with stress and word fields. The
+  // solver settles a phoneme once the one after next is known, so the sender goes on past the
+  // vowel (as an aligner keeps sending).
+  REQUIRE(oscsend(port, {"/jali/phoneme", "isff", "0", "sil", "0", "0.5"}) == 0);
+  REQUIRE(oscsend(port, {"/jali/phoneme", "isffiii", "0", "M", "0.5", "0.6", "0", "0", "1"}) == 0);
+  REQUIRE(oscsend(port, {"/jali/phoneme", "isffiii", "0", "AA1", "0.6", "0.9", "1", "0", "2"}) == 0);
+  REQUIRE(oscsend(port, {"/jali/phoneme/apple", "isff", "0", "%", "0.9", "1.4"}) == 0);
+  REQUIRE(oscsend(port, {"/jali/phoneme", "isffiii", "0", "T", "1.4", "1.5", "-1", "1", "3"}) == 0);
+  REQUIRE(oscsend(port, {"/jali/phoneme", "isff", "0", "sil", "1.5", "2.0"}) == 0);
+  REQUIRE(net::test::eventually([&] { return stream_stats(e).phonemes_queued == 6; }));
+  std::size_t pos = 0;
+  push_until(e.input(0), silence, pos, silence.size());
+  e.input(0).end_of_input(rt::steady_now_ns());
+  REQUIRE(e.wait_finished(30s));
+  ingest.stop();
+  e.stop();
+
+  const auto s = ingest.stats();
+  CHECK(s.packets == 6);
+  CHECK(s.phonemes == 6);
+  CHECK(s.dropped == 0);
+  CHECK(s.unknown_stream == 0);
+  const auto st = stream_stats(e);
+  CHECK(st.phonemes_accepted == 6);
+  CHECK(st.phonemes_rejected == 0);
+  const auto& frames = sink.frames(0);
+  REQUIRE(frames.size() == 120);  // 2 s at 60 fps
+  const float mbp_at_m = max_over(frames, kMBP, 0.35, 0.65);
+  const float mbp_early = max_over(frames, kMBP, 0.0, 0.25);
+  const float mbp_late = max_over(frames, kMBP, 1.3, 2.0);
+  const float ah_at_aa = max_over(frames, kAh, 0.6, 0.9);
+  std::printf("\noscsend phonemes -> engine: MBP max %.3f in 0.35..0.65 s (%.3f before 0.25 s, %.3f after 1.3 s), "
+              "Ah max %.3f in 0.6..0.9 s\n", mbp_at_m, mbp_early, mbp_late, ah_at_aa);
+  CHECK(mbp_at_m > 0.5f);
+  CHECK(mbp_early == 0.0f);
+  CHECK(mbp_late < 0.01f);
+  CHECK(ah_at_aa > 0.5f);
+  // Exactly what the same events pushed through the API give (times as float32, as sent).
+  auto ev = [](Phoneme ph, Stress st, float a, float b, std::uint32_t word, bool first, bool last) {
+    PhonemeEvent p;
+    p.phoneme = ph;
+    p.stress = st;
+    p.start = MediaTime{a};
+    p.end = MediaTime{b};
+    p.word = word;
+    p.word_first = first;
+    p.word_last = last;
+    return p;
+  };
+  const std::uint32_t none = PhonemeEvent::kNoWord;
+  const std::vector<PhonemeEvent> same = {
+      ev(Phoneme::Silence, Stress::None, 0.0f, 0.5f, none, false, false),
+      ev(Phoneme::m, Stress::None, 0.5f, 0.6f, 0, true, false),
+      ev(Phoneme::AA, Stress::Primary, 0.6f, 0.9f, 0, false, true),
+      ev(Phoneme::Silence, Stress::None, 0.9f, 1.4f, none, false, false),
+      ev(Phoneme::t, Stress::None, 1.4f, 1.5f, 1, true, true),
+      ev(Phoneme::Silence, Stress::None, 1.5f, 2.0f, none, false, false)};
+  CHECK(max_abs_diff(frames, reference_frames(silence, rate, 0.2, same)) == 0.0);
+}
+
+TEST_CASE("oscsend JA/LI overrides take over the fields, release returns them, mute gives neutral frames",
+          "[osc_ingest][oscsend]") {
+  const Utterance u = load_utterance("espeak_loud_emphatic");
+  const int rate = u.clip.sample_rate;
+  const double latency = 0.1;
+  const auto& audio = u.clip.samples;
+  const std::vector<Frame> ref = reference_frames(audio, rate, latency, u.speech.phonemes);
+
+  engine::Engine e;
+  e.add_stream(stream_config(rate, latency));
+  sinks::MemorySink sink;
+  e.add_sink(sink);
+  engine::OscIngest ingest(any_port(), e);
+  const std::uint16_t port = ingest.port();
+  e.start();
+  ingest.start();
+  for (const auto& p : u.speech.phonemes) e.input(0).push_phoneme(p, 0);
+  std::size_t pos = 0;
+  auto controls_applied = [&](std::uint64_t n) {
+    return net::test::eventually([&] { return stream_stats(e).controls_applied == n; });
+  };
+  push_until(e.input(0), audio, pos, audio.size() / 4);
+  const std::uint64_t k_override = frames_out(e);
+  REQUIRE(oscsend(port, {"/jali/control/ja", "if", "0", "0.9"}) == 0);
+  REQUIRE(oscsend(port, {"/jali/control/li", "if", "0", "0.2"}) == 0);
+  REQUIRE(controls_applied(2));
+  push_until(e.input(0), audio, pos, audio.size() / 2);
+  const std::uint64_t k_release = frames_out(e);
+  REQUIRE(oscsend(port, {"/jali/control/ja", "if", "0", "-1"}) == 0);
+  REQUIRE(oscsend(port, {"/jali/control/li", "if", "0", "-1"}) == 0);
+  REQUIRE(controls_applied(4));
+  push_until(e.input(0), audio, pos, 3 * audio.size() / 4);
+  const std::uint64_t k_mute = frames_out(e);
+  REQUIRE(oscsend(port, {"/jali/control/mute", "iT", "0"}) == 0);
+  REQUIRE(controls_applied(5));
+  CHECK(stream_stats(e).muted);
+  push_until(e.input(0), audio, pos, audio.size());
+  e.input(0).end_of_input(rt::steady_now_ns());
+  REQUIRE(e.wait_finished(30s));
+  ingest.stop();
+  e.stop();
+
+  const auto s = ingest.stats();
+  CHECK(s.controls == 5);
+  CHECK(s.dropped == 0);
+  const auto st = stream_stats(e);
+  CHECK(st.controls_rejected == 0);
+  const auto& frames = sink.frames(0);
+  // Media time keeps advancing: the same frames as without controls, consecutive.
+  REQUIRE(frames.size() == ref.size());
+  CHECK(sink.check(0).index_breaks == 0);
+  CHECK(sink.check(0).invalid_values == 0);
+  REQUIRE(k_override > 0);
+  REQUIRE(k_override < k_release);
+  REQUIRE(k_release < k_mute);
+  REQUIRE(k_mute + 10 < frames.size());
+
+  // A ramp of jali_ramp (0.12 s) from the last frame shown before the control: frame k-1+7.2.
+  const std::uint64_t ramp_frames = 8;
+  // Before the first control: untouched.
+  for (std::uint64_t k = 0; k < k_override; ++k) {
+    INFO("frame " << k);
+    REQUIRE(frames[k].ja == ref[k].ja);
+    REQUIRE(frames[k].jaw == ref[k].jaw);
+  }
+  // Override: continuous ramp, then exactly 0.9 / 0.2; the jaw follows the new JA.
+  double max_ja_step = 0.0, max_jaw_change = 0.0;
+  for (std::uint64_t k = k_override; k < k_release; ++k) {
+    INFO("frame " << k);
+    max_ja_step = std::max(max_ja_step, std::fabs(double(frames[k].ja) - frames[k - 1].ja));
+    max_jaw_change = std::max(max_jaw_change, std::fabs(double(frames[k].jaw) - ref[k].jaw));
+    if (k >= k_override + ramp_frames) {
+      REQUIRE(frames[k].ja == 0.9f);
+      REQUIRE(frames[k].li == 0.2f);
+    }
+  }
+  // Smoothstep over 0.12 s: at most 1.5 × |0.9 - JA| / 7.2 frames per frame (< 0.19 for any JA).
+  CHECK(max_ja_step < 0.19);
+  CHECK(max_jaw_change > 0.05);
+  // Release: back to exactly the audio-driven values once the ramp is over.
+  for (std::uint64_t k = k_release + ramp_frames; k < frames.size(); ++k) {
+    INFO("frame " << k);
+    REQUIRE(frames[k].ja == ref[k].ja);
+    REQUIRE(frames[k].li == ref[k].li);
+    if (k < k_mute) REQUIRE(frames[k].jaw == Approx(ref[k].jaw).margin(1e-6));
+  }
+  // Mute: neutral frames after the slew-limited fade (~2 frames), while audio keeps flowing.
+  const std::uint64_t fade_frames = 3;
+  float muted_max = 0.0f, ref_max = 0.0f;
+  for (std::uint64_t k = k_mute + fade_frames; k < frames.size(); ++k) {
+    for (float v : frames[k].visemes) muted_max = std::max(muted_max, v);
+    muted_max = std::max(muted_max, frames[k].jaw);
+    for (float v : ref[k].visemes) ref_max = std::max(ref_max, v);
+  }
+  std::printf("\noscsend controls -> engine (espeak_loud_emphatic, L 100 ms, %zu frames): override at frame %llu, "
+              "release at %llu, mute at %llu; largest JA step %.3f, largest jaw change %.3f; muted max %.3f "
+              "(unmuted reference %.3f)\n",
+              frames.size(), static_cast<unsigned long long>(k_override), static_cast<unsigned long long>(k_release),
+              static_cast<unsigned long long>(k_mute), max_ja_step, max_jaw_change, muted_max, ref_max);
+  CHECK(muted_max == 0.0f);
+  CHECK(ref_max > 0.3f);  // there was speech to silence
+}
+
+TEST_CASE("a wrong type tag and an unknown stream change nothing and move their counters", "[osc_ingest][oscsend]") {
+  const int rate = 16000;
+  const std::vector<float> silence(static_cast<std::size_t>(1.0 * rate), 0.0f);
+  const std::vector<Frame> ref = reference_frames(silence, rate, 0.1, {});
+  engine::Engine e;
+  e.add_stream(stream_config(rate, 0.1));
+  sinks::MemorySink sink;
+  e.add_sink(sink);
+  engine::OscIngest ingest(any_port(), e);
+  const std::uint16_t port = ingest.port();
+  e.start();
+  ingest.start();
+  REQUIRE(oscsend(port, {"/jali/control/ja", "is", "0", "high"}) == 0);         // wrong type tag
+  REQUIRE(oscsend(port, {"/jali/control/ja", "if", "7", "0.9"}) == 0);          // no stream 7
+  REQUIRE(oscsend(port, {"/jali/phoneme", "isff", "3", "M", "0", "0.1"}) == 0);  // no stream 3
+  REQUIRE(net::test::eventually([&] { return ingest.stats().packets == 3; }));
+  REQUIRE(net::test::eventually([&] { return ingest.stats().unknown_stream == 2; }));
+  std::size_t pos = 0;
+  push_until(e.input(0), silence, pos, silence.size());
+  e.input(0).end_of_input(rt::steady_now_ns());
+  REQUIRE(e.wait_finished(30s));
+  ingest.stop();
+  e.stop();
+  const auto s = ingest.stats();
+  std::printf("\nbad packets: %llu packets, %llu bad arguments, %llu unknown stream, %llu phonemes, %llu controls\n",
+              static_cast<unsigned long long>(s.packets), static_cast<unsigned long long>(s.bad_arguments),
+              static_cast<unsigned long long>(s.unknown_stream), static_cast<unsigned long long>(s.phonemes),
+              static_cast<unsigned long long>(s.controls));
+  CHECK(s.bad_arguments == 1);
+  CHECK(s.unknown_stream == 2);
+  CHECK(s.phonemes == 0);
+  CHECK(s.controls == 0);
+  const auto st = stream_stats(e);
+  CHECK(st.controls_queued == 0);
+  CHECK(st.phonemes_queued == 0);
+  CHECK(max_abs_diff(sink.frames(0), ref) == 0.0);
+}
+
+TEST_CASE("OSC ingest bound to 127.0.0.1 does not receive a packet sent to another local address", "[osc_ingest]") {
+  // Another local IPv4 address that is not loopback (an interface of this machine).
+  std::string other;
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) == 0) {
+    for (ifaddrs* a = list; a && other.empty(); a = a->ifa_next) {
+      if (!a->ifa_addr || a->ifa_addr->sa_family != AF_INET) continue;
+      net::Endpoint ep;
+      std::memcpy(&ep.addr, a->ifa_addr, sizeof(sockaddr_in));
+      ep.len = sizeof(sockaddr_in);
+      if (!ep.is_loopback()) other = ep.to_string();
+    }
+    freeifaddrs(list);
+  }
+  if (other.empty()) {
+    WARN("no non-loopback IPv4 interface on this machine: test skipped");
+    return;
+  }
+  const std::string host = other.substr(0, other.rfind(':'));
+  engine::Engine e;
+  e.add_stream(stream_config(16000, 0.1));
+  engine::OscIngest ingest(any_port(), e);
+  const std::uint16_t port = ingest.port();
+  e.start();
+  ingest.start();
+  std::array<std::byte, 64> buf{};
+  net::OscWriter w(buf);
+  w.begin_message("/jali/control/ja", "if"), w.add_int32(0), w.add_float32(0.5f), w.end_message();
+  net::UdpSocket sock = net::UdpSocket::for_sending(AF_INET);
+  sock.send_to(w.packet(), net::parse_endpoint(host + ":" + std::to_string(port)));
+  std::this_thread::sleep_for(300ms);
+  std::printf("\npacket to %s:%u: %llu packets received by the loopback listener\n", host.c_str(), port,
+              static_cast<unsigned long long>(ingest.stats().packets));
+  CHECK(ingest.stats().packets == 0);
+  CHECK(stream_stats(e).controls_queued == 0);
+  // The same packet to the listening address arrives (the one above was not lost by chance).
+  sock.send_to(w.packet(), net::parse_endpoint("127.0.0.1:" + std::to_string(port)));
+  REQUIRE(net::test::eventually([&] { return stream_stats(e).controls_applied == 1; }));
+  CHECK(ingest.stats().controls == 1);
+  ingest.stop();
+  e.stop();
+}
+
+TEST_CASE("OSC ingest refuses an address it cannot parse or bind, naming it", "[osc_ingest]") {
+  engine::Engine e;
+  e.add_stream(stream_config(16000, 0.1));
+  engine::OscIngestConfig bad;
+  bad.listen = "127.0.0.1:70000";
+  CHECK_THROWS_AS(engine::OscIngest(bad, e), InputError);
+  engine::OscIngest first(any_port(), e);
+  engine::OscIngestConfig same;
+  same.listen = "127.0.0.1:" + std::to_string(first.port());
+  try {
+    engine::OscIngest second(same, e);
+    FAIL("expected an InputError for a port in use");
+  } catch (const InputError& err) {
+    CHECK(std::string(err.what()).find(same.listen) != std::string::npos);
+  }
+  engine::OscIngestConfig zero = any_port();
+  zero.queue_capacity = 0;
+  CHECK_THROWS_AS(engine::OscIngest(zero, e), std::invalid_argument);
+  // Defaults: the documented ingest port on loopback.
+  CHECK(engine::OscIngestConfig{}.listen == "127.0.0.1:39571");
+}
