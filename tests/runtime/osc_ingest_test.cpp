@@ -270,6 +270,66 @@ TEST_CASE("oscsend JA/LI overrides take over the fields, release returns them, m
   CHECK(ref_max > 0.3f);  // there was speech to silence
 }
 
+// The frames VoicePipeline has released once `samples` of audio are in, at look-ahead `latency`
+// (its rule: t_k + L reached and t_k inside the audio).
+std::uint64_t released_frames(std::size_t samples, int rate, double latency, double fps = 60.0) {
+  const double end = static_cast<double>(samples) / rate;
+  std::uint64_t k = 0;
+  while (true) {
+    const double t = static_cast<double>(k) / fps;
+    if (t >= end || t + latency > end) return k;
+    ++k;
+  }
+}
+
+TEST_CASE("an oscsend latency change neither re-emits nor skips frames", "[osc_ingest][oscsend]") {
+  const Utterance u = load_utterance("espeak_bilabial");
+  const int rate = u.clip.sample_rate;
+  const auto& audio = u.clip.samples;
+  const std::vector<Frame> ref = reference_frames(audio, rate, 0.1, u.speech.phonemes);
+  engine::Engine e;
+  e.add_stream(stream_config(rate, 0.1));
+  sinks::MemorySink sink;
+  e.add_sink(sink);
+  engine::OscIngest ingest(any_port(), e);
+  const std::uint16_t port = ingest.port();
+  e.start();
+  ingest.start();
+  for (const auto& p : u.speech.phonemes) e.input(0).push_phoneme(p, 0);
+  std::size_t pos = 0;
+  push_until(e.input(0), audio, pos, audio.size() / 3);
+  const std::uint64_t before = frames_out(e);
+  CHECK(before == released_frames(pos, rate, 0.1));
+  // Longer look-ahead: nothing more comes out until the audio reaches t_k + 0.4 s.
+  REQUIRE(oscsend(port, {"/jali/control/latency", "if", "0", "400"}) == 0);
+  REQUIRE(net::test::eventually([&] { return stream_stats(e).controls_applied == 1; }));
+  CHECK(stream_stats(e).latency_seconds == Approx(0.4));
+  CHECK(frames_out(e) == before);
+  push_until(e.input(0), audio, pos, 2 * audio.size() / 3);
+  const std::uint64_t held = frames_out(e);
+  CHECK(held == std::max(before, released_frames(pos, rate, static_cast<double>(0.4f))));
+  // Zero look-ahead: every frame inside the audio so far comes out at once.
+  REQUIRE(oscsend(port, {"/jali/control/latency", "if", "0", "0"}) == 0);
+  REQUIRE(net::test::eventually([&] { return stream_stats(e).controls_applied == 2; }));
+  const std::uint64_t burst = frames_out(e);
+  CHECK(burst == released_frames(pos, rate, 0.0));
+  push_until(e.input(0), audio, pos, audio.size());
+  e.input(0).end_of_input(rt::steady_now_ns());
+  REQUIRE(e.wait_finished(30s));
+  ingest.stop();
+  e.stop();
+  std::printf("\nlatency control (espeak_bilabial): %llu frames at L 100 ms, %llu after raising L to 400 ms and "
+              "pushing %.3f s more audio, %llu right after L 0; %zu frames in all (reference %zu)\n",
+              static_cast<unsigned long long>(before), static_cast<unsigned long long>(held),
+              static_cast<double>(audio.size() / 3) / rate, static_cast<unsigned long long>(burst),
+              sink.frames(0).size(), ref.size());
+  CHECK(sink.frames(0).size() == ref.size());
+  CHECK(sink.check(0).index_breaks == 0);
+  CHECK(sink.check(0).invalid_values == 0);
+  // Frames released before the change are those of the reference run.
+  for (std::uint64_t k = 0; k < before; ++k) REQUIRE(sink.frames(0)[k].jaw == ref[k].jaw);
+}
+
 TEST_CASE("a wrong type tag and an unknown stream change nothing and move their counters", "[osc_ingest][oscsend]") {
   const int rate = 16000;
   const std::vector<float> silence(static_cast<std::size_t>(1.0 * rate), 0.0f);
