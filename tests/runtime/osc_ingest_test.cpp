@@ -432,3 +432,72 @@ TEST_CASE("OSC ingest refuses an address it cannot parse or bind, naming it", "[
   // Defaults: the documented ingest port on loopback.
   CHECK(engine::OscIngestConfig{}.listen == "127.0.0.1:39571");
 }
+
+TEST_CASE("live control setters refuse values out of range and change nothing", "[osc_ingest]") {
+  PipelineConfig pc;
+  pc.sample_rate = 16000;
+  pc.latency = 0.1;
+  VoicePipeline p(pc);
+  CHECK_FALSE(p.set_ja_override(1.5f));
+  CHECK_FALSE(p.set_li_override(-0.1f));
+  CHECK_FALSE(p.set_ja_override(std::nanf("")));
+  CHECK(p.set_ja_override(std::nullopt));
+  CHECK_FALSE(p.set_latency(-0.01));
+  CHECK_FALSE(p.set_latency(10.5));
+  CHECK(*p.latency() == 0.1);
+  CHECK(p.set_latency(0.0));
+  CHECK(*p.latency() == 0.0);
+  PipelineConfig offline = pc;
+  offline.latency.reset();
+  VoicePipeline o(offline);
+  CHECK_FALSE(o.set_latency(0.1));  // offline releases frames only when final; no look-ahead to set
+  CHECK_FALSE(o.latency().has_value());
+
+  // Through the engine: a rejected control is counted and the output is the control-free one.
+  const int rate = 16000;
+  const std::vector<float> silence(static_cast<std::size_t>(0.5 * rate), 0.0f);
+  const std::vector<Frame> ref = reference_frames(silence, rate, 0.1, {});
+  engine::Engine e;
+  e.add_stream(stream_config(rate, 0.1));
+  sinks::MemorySink sink;
+  e.add_sink(sink);
+  e.start();
+  REQUIRE(e.input(0).push_control(engine::StreamControl::jaw(1.5f)));
+  REQUIRE(e.input(0).push_control(engine::StreamControl::latency(-1.0)));
+  REQUIRE(net::test::eventually([&] { return stream_stats(e).controls_rejected == 2; }));
+  std::size_t pos = 0;
+  push_until(e.input(0), silence, pos, silence.size());
+  e.input(0).end_of_input(rt::steady_now_ns());
+  REQUIRE(e.wait_finished(30s));
+  e.stop();
+  CHECK(stream_stats(e).controls_applied == 0);
+  CHECK(stream_stats(e).controls_queued == 2);
+  CHECK(stream_stats(e).latency_seconds == Approx(0.1));
+  CHECK(max_abs_diff(sink.frames(0), ref) == 0.0);
+}
+
+TEST_CASE("OSC ingest listens on IPv6 loopback when told to", "[osc_ingest]") {
+  engine::Engine e;
+  e.add_stream(stream_config(16000, 0.1));
+  engine::OscIngestConfig c;
+  c.listen = "[::1]:0";
+  std::unique_ptr<engine::OscIngest> ingest;
+  try {
+    ingest = std::make_unique<engine::OscIngest>(c, e);
+  } catch (const InputError& err) {
+    WARN("no IPv6 loopback here (" << err.what() << "): test skipped");
+    return;
+  }
+  CHECK(ingest->description() == "OSC ingest on [::1]:" + std::to_string(ingest->port()));
+  e.start();
+  ingest->start();
+  std::array<std::byte, 64> buf{};
+  net::OscWriter w(buf);
+  w.begin_message("/jali/control/mute", "iT"), w.add_int32(0), w.end_message();
+  net::UdpSocket sock = net::UdpSocket::for_sending(AF_INET6);
+  sock.send_to(w.packet(), net::parse_endpoint("[::1]:" + std::to_string(ingest->port())));
+  REQUIRE(net::test::eventually([&] { return stream_stats(e).muted; }));
+  CHECK(ingest->stats().controls == 1);
+  ingest->stop();
+  e.stop();
+}
