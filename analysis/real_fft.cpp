@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -31,7 +32,7 @@ inline void transpose(Lanes& a, Lanes& b, Lanes& c, Lanes& d) noexcept {
 
 // (r, i) *= (wr, wi)
 template <typename T, typename W>
-inline void rotate(T& r, T& i, W wr, W wi) noexcept {
+[[gnu::always_inline]] inline void rotate(T& r, T& i, W wr, W wi) noexcept {
   const T t = r * wr - i * wi;
   i = r * wi + i * wr;
   r = t;
@@ -39,7 +40,7 @@ inline void rotate(T& r, T& i, W wr, W wi) noexcept {
 
 // The radix-R DFT of a (in place), R = 2, 3 or 4: b_k = sum_j a_j exp(-2 pi i j k / R).
 template <int R, typename T>
-inline void butterfly(T (&ar)[R], T (&ai)[R]) noexcept {
+[[gnu::always_inline]] inline void butterfly(T (&ar)[R], T (&ai)[R]) noexcept {
   if constexpr (R == 2) {
     const T r1 = ar[0] - ar[1], i1 = ai[0] - ai[1];
     ar[0] += ar[1]; ai[0] += ai[1];
@@ -69,26 +70,47 @@ inline void butterfly(T (&ar)[R], T (&ai)[R]) noexcept {
 //   y[q + s (R p + k)] = w^(p k) * sum_j x[q + s (p + j m)] exp(-2 pi i j k / R),
 // with w = exp(-2 pi i / (R m)); twiddles at tw[p (R - 1) + k - 1].
 // s a multiple of 4: four sequences at a time.
-template <int R>
-void stage_lanes(const float* __restrict xr, const float* __restrict xi, float* __restrict yr,
-                 float* __restrict yi, int m, int s, const float* twr, const float* twi) noexcept {
+// Eight floats as one value: one AVX register in the AVX2 copy of complex_forward(), two
+// SSE registers otherwise. Every lane does the same operations as with Lanes or float, so
+// the results do not depend on the width.
+using Eight = float __attribute__((vector_size(32)));
+
+template <typename V>
+[[gnu::always_inline]] inline void load_v(V& v, const float* p) noexcept {
+  std::memcpy(&v, p, sizeof v);
+}
+template <typename V>
+[[gnu::always_inline]] inline void store_v(float* p, const V& v) noexcept {
+  std::memcpy(p, &v, sizeof v);
+}
+
+// One Stockham decimation-in-frequency stage of radix R: for each of the s interleaved
+// sequences (index q) of length R m,
+//   y[q + s (R p + k)] = w^(p k) * sum_j x[q + s (p + j m)] exp(-2 pi i j k / R),
+// with w = exp(-2 pi i / (R m)); twiddles at tw[p (R - 1) + k - 1].
+// s a multiple of the width of V: that many sequences at a time.
+template <int R, typename V>
+[[gnu::always_inline]] inline void stage_lanes(const float* __restrict xr, const float* __restrict xi,
+                                               float* __restrict yr, float* __restrict yi, int m, int s,
+                                               const float* twr, const float* twi) noexcept {
+  constexpr int width = sizeof(V) / sizeof(float);
   for (int p = 0; p < m; ++p) {
     float wr[R], wi[R];
     for (int k = 1; k < R; ++k) {
       wr[k] = twr[p * (R - 1) + k - 1];
       wi[k] = twi[p * (R - 1) + k - 1];
     }
-    for (int q = 0; q < s; q += kLanes) {
-      Lanes ar[R], ai[R];
+    for (int q = 0; q < s; q += width) {
+      V ar[R], ai[R];
       for (int j = 0; j < R; ++j) {
-        ar[j] = load4(xr + q + s * (p + j * m));
-        ai[j] = load4(xi + q + s * (p + j * m));
+        load_v(ar[j], xr + q + s * (p + j * m));
+        load_v(ai[j], xi + q + s * (p + j * m));
       }
       butterfly<R>(ar, ai);
       for (int k = 1; k < R; ++k) rotate(ar[k], ai[k], wr[k], wi[k]);
       for (int k = 0; k < R; ++k) {
-        store4(yr + q + s * (R * p + k), ar[k]);
-        store4(yi + q + s * (R * p + k), ai[k]);
+        store_v(yr + q + s * (R * p + k), ar[k]);
+        store_v(yi + q + s * (R * p + k), ai[k]);
       }
     }
   }
@@ -96,7 +118,7 @@ void stage_lanes(const float* __restrict xr, const float* __restrict xi, float* 
 
 // The same stage one value at a time (any s).
 template <int R>
-void stage_scalar(const float* __restrict xr, const float* __restrict xi, float* __restrict yr,
+[[gnu::always_inline]] inline void stage_scalar(const float* __restrict xr, const float* __restrict xi, float* __restrict yr,
                   float* __restrict yi, int m, int s, const float* twr, const float* twi) noexcept {
   for (int p = 0; p < m; ++p)
     for (int q = 0; q < s; ++q) {
@@ -116,7 +138,7 @@ void stage_scalar(const float* __restrict xr, const float* __restrict xi, float*
 
 // The first radix-4 stage (s = 1, m a multiple of 4): four butterflies p at a time, their
 // outputs y[4 p + k] transposed into place. Twiddles at tw[(k - 1) m + p].
-void first_stage4(const float* __restrict xr, const float* __restrict xi, float* __restrict yr,
+[[gnu::always_inline]] inline void first_stage4(const float* __restrict xr, const float* __restrict xi, float* __restrict yr,
                   float* __restrict yi, int m, const float* twr, const float* twi) noexcept {
   for (int p = 0; p < m; p += kLanes) {
     Lanes ar[4], ai[4];
@@ -136,10 +158,12 @@ void first_stage4(const float* __restrict xr, const float* __restrict xi, float*
 }
 
 template <int R>
-void run_stage(const float* xr, const float* xi, float* yr, float* yi, int m, int s, const float* twr,
-               const float* twi) noexcept {
-  if (s % kLanes == 0)
-    stage_lanes<R>(xr, xi, yr, yi, m, s, twr, twi);
+[[gnu::always_inline]] inline void run_stage(const float* xr, const float* xi, float* yr, float* yi, int m, int s,
+                                             const float* twr, const float* twi) noexcept {
+  if (s % 8 == 0)
+    stage_lanes<R, Eight>(xr, xi, yr, yi, m, s, twr, twi);
+  else if (s % kLanes == 0)
+    stage_lanes<R, Lanes>(xr, xi, yr, yi, m, s, twr, twi);
   else
     stage_scalar<R>(xr, xi, yr, yi, m, s, twr, twi);
 }
@@ -188,7 +212,7 @@ RealFft::RealFft(int n) : n_(n), half_(n / 2) {
   for (auto* v : {&a_re_, &a_im_, &b_re_, &b_im_}) v->assign(static_cast<std::size_t>(half_), 0.0f);
 }
 
-void RealFft::complex_forward(float* re, float* im, const float** out_re, const float** out_im) noexcept {
+JALI_WIDE_VECTOR_CLONES void RealFft::complex_forward(float* re, float* im, const float** out_re, const float** out_im) noexcept {
   // Ping-pong between (re, im) and the other work buffer.
   float* xr = re;
   float* xi = im;
