@@ -2,11 +2,67 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
+#include "lanes.h"
 #include "peak_interpolation.h"
 
 namespace jali::analysis {
+
+namespace {
+
+using Doubles = double __attribute__((vector_size(32)));
+using Floats = float __attribute__((vector_size(16)));
+
+[[gnu::always_inline]] inline void load_doubles(Doubles& d, const float* p) noexcept {
+  Floats f;
+  std::memcpy(&f, p, sizeof f);
+  d = __builtin_convertvector(f, Doubles);
+}
+
+// The local mean of x over [mean_lo, mean_hi) (one longest period each side of the
+// centre), the mean-removed frame x[first ..] times the window (n samples) into frame,
+// and over [p0, p1] of the frame the peak of |windowed| (Praat's local peak) and of
+// |unwindowed| (for the running global peak). Four values at a time, each value computed
+// as one at a time would (the mean's four partial sums are exact for 16-bit audio and
+// differ in the last bit at most otherwise).
+JALI_WIDE_VECTOR_CLONES void prepare_frame(const float* x, int mean_lo, int mean_hi, int first, const float* window,
+                                           int n, int p0, int p1, float* frame, double& mean_out,
+                                           double& local_peak_out, double& raw_peak_out) noexcept {
+  Doubles sum = {};
+  int i = mean_lo;
+  for (; i + 4 <= mean_hi; i += 4) {
+    Doubles v;
+    load_doubles(v, x + i);
+    sum += v;
+  }
+  double mean = (sum[0] + sum[1]) + (sum[2] + sum[3]);
+  for (; i < mean_hi; ++i) mean += x[i];
+  mean /= static_cast<double>(mean_hi - mean_lo);
+
+  const float* xs = x + first;
+  int j = 0;
+  for (; j + 4 <= n; j += 4) {
+    Doubles v, w;
+    load_doubles(v, xs + j);
+    load_doubles(w, window + j);
+    const Floats f = __builtin_convertvector((v - mean) * w, Floats);
+    std::memcpy(frame + j, &f, sizeof f);
+  }
+  for (; j < n; ++j) frame[j] = static_cast<float>((xs[j] - mean) * window[j]);
+
+  double local_peak = 0.0, raw_peak = 0.0;
+  for (j = p0; j <= p1; ++j) {
+    local_peak = std::max(local_peak, static_cast<double>(std::fabs(frame[j])));
+    raw_peak = std::max(raw_peak, std::fabs(xs[j] - mean));
+  }
+  mean_out = mean;
+  local_peak_out = local_peak;
+  raw_peak_out = raw_peak;
+}
+
+}  // namespace
 
 PitchCandidateAnalyzer::PitchCandidateAnalyzer(double rate_hz, double floor_hz, double ceiling_hz,
                                                int max_candidates, double voicing_threshold,
@@ -76,27 +132,13 @@ std::int64_t PitchCandidateAnalyzer::first_sample(double t) const noexcept {
 
 void PitchCandidateAnalyzer::analyse(std::span<const float> x, PitchCandidates& out, bool refine_all) noexcept {
   const int E = extent_;
-  // Local mean over one longest period on each side of the centre.
-  double mean = 0.0;
-  for (int i = E - nsamp_period_; i < E + nsamp_period_; ++i) mean += x[static_cast<std::size_t>(i)];
-  mean /= 2.0 * nsamp_period_;
-
-  // Window the mean-removed frame; zero-pad to the FFT length.
   const int first = E - halfnsamp_window_;
-  for (int j = 0; j < nsamp_window_; ++j)
-    frame_[static_cast<std::size_t>(j)] =
-        static_cast<float>((x[static_cast<std::size_t>(first + j)] - mean) * window_[static_cast<std::size_t>(j)]);
-  std::fill(frame_.begin() + nsamp_window_, frame_.end(), 0.0f);
-
-  // Local peak within half a longest period of the centre (windowed, as Praat), and the
-  // same unwindowed for the running global peak.
   const int p0 = std::max(0, halfnsamp_window_ - halfnsamp_period_);
   const int p1 = std::min(nsamp_window_ - 1, halfnsamp_window_ + halfnsamp_period_ - 1);
-  double local_peak = 0.0, raw_peak = 0.0;
-  for (int j = p0; j <= p1; ++j) {
-    local_peak = std::max(local_peak, static_cast<double>(std::fabs(frame_[static_cast<std::size_t>(j)])));
-    raw_peak = std::max(raw_peak, std::fabs(x[static_cast<std::size_t>(first + j)] - mean));
-  }
+  double mean = 0.0, local_peak = 0.0, raw_peak = 0.0;
+  prepare_frame(x.data(), E - nsamp_period_, E + nsamp_period_, first, window_.data(), nsamp_window_, p0, p1,
+                frame_.data(), mean, local_peak, raw_peak);
+  std::fill(frame_.begin() + nsamp_window_, frame_.end(), 0.0f);
   out.local_peak = local_peak;
   out.raw_peak = raw_peak;
   out.count = 1;
