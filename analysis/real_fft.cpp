@@ -96,18 +96,22 @@ template <int R, typename V>
   constexpr int width = sizeof(V) / sizeof(float);
   for (int p = 0; p < m; ++p) {
     float wr[R], wi[R];
+    #pragma GCC unroll 4
     for (int k = 1; k < R; ++k) {
       wr[k] = twr[p * (R - 1) + k - 1];
       wi[k] = twi[p * (R - 1) + k - 1];
     }
     for (int q = 0; q < s; q += width) {
       V ar[R], ai[R];
+      #pragma GCC unroll 4
       for (int j = 0; j < R; ++j) {
         load_v(ar[j], xr + q + s * (p + j * m));
         load_v(ai[j], xi + q + s * (p + j * m));
       }
       butterfly<R>(ar, ai);
+      #pragma GCC unroll 4
       for (int k = 1; k < R; ++k) rotate(ar[k], ai[k], wr[k], wi[k]);
+      #pragma GCC unroll 4
       for (int k = 0; k < R; ++k) {
         store_v(yr + q + s * (R * p + k), ar[k]);
         store_v(yi + q + s * (R * p + k), ai[k]);
@@ -123,12 +127,15 @@ template <int R>
   for (int p = 0; p < m; ++p)
     for (int q = 0; q < s; ++q) {
       float ar[R], ai[R];
+      #pragma GCC unroll 4
       for (int j = 0; j < R; ++j) {
         ar[j] = xr[q + s * (p + j * m)];
         ai[j] = xi[q + s * (p + j * m)];
       }
       butterfly<R>(ar, ai);
+      #pragma GCC unroll 4
       for (int k = 1; k < R; ++k) rotate(ar[k], ai[k], twr[p * (R - 1) + k - 1], twi[p * (R - 1) + k - 1]);
+      #pragma GCC unroll 4
       for (int k = 0; k < R; ++k) {
         yr[q + s * (R * p + k)] = ar[k];
         yi[q + s * (R * p + k)] = ai[k];
@@ -142,14 +149,17 @@ template <int R>
                   float* __restrict yi, int m, const float* twr, const float* twi) noexcept {
   for (int p = 0; p < m; p += kLanes) {
     Lanes ar[4], ai[4];
+    #pragma GCC unroll 4
     for (int j = 0; j < 4; ++j) {
       ar[j] = load4(xr + p + j * m);
       ai[j] = load4(xi + p + j * m);
     }
     butterfly<4>(ar, ai);
+    #pragma GCC unroll 4
     for (int k = 1; k < 4; ++k) rotate(ar[k], ai[k], load4(twr + (k - 1) * m + p), load4(twi + (k - 1) * m + p));
     transpose(ar[0], ar[1], ar[2], ar[3]);
     transpose(ai[0], ai[1], ai[2], ai[3]);
+    #pragma GCC unroll 4
     for (int j = 0; j < 4; ++j) {
       store4(yr + 4 * p + 4 * j, ar[j]);
       store4(yi + 4 * p + 4 * j, ai[j]);
