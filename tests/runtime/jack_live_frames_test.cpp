@@ -195,6 +195,8 @@ void check_live_frames(audio::AudioBackend backend, const std::string& client_na
       std::find_if(clip.samples.begin(), clip.samples.end(), [](float x) { return x != 0.0f; }) - clip.samples.begin());
   REQUIRE(file_first_nonzero < clip.samples.size());
 
+  // Declared first, so it outlives the players (they poll tap.end) and the source (it writes here).
+  CaptureTap tap(static_cast<std::size_t>(rate) * 60);
   JackPlayer player(clip.samples);
   REQUIRE(player.ok());
   REQUIRE(player.rate() == rate);
@@ -217,7 +219,6 @@ void check_live_frames(audio::AudioBackend backend, const std::string& client_na
   std::unique_ptr<audio::AudioSource> source = audio::open_capture(backend, cfg);
   REQUIRE(source->sample_rate() == rate);
 
-  CaptureTap tap(static_cast<std::size_t>(rate) * 60);
   source->start([&tap, in_h, in_s](std::span<const float> mono, std::uint64_t first, std::int64_t arrival) {
     in_h->push_audio(mono, first, arrival);
     in_s->push_audio(mono, first, arrival);
