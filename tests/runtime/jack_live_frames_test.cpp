@@ -115,10 +115,10 @@ StreamPair collect(engine::Engine& e, const sinks::MemorySink& sink) {
 // same phonemes released at the same stream indices.
 StreamPair replay(std::span<const float> signal, int rate, double horizon, std::span<const PhonemeEvent> phonemes,
                   std::span<const std::uint64_t> release) {
+  sinks::MemorySink sink;  // outlives the engine (whose destructor still writes to it)
   engine::Engine e;
   const auto h = e.add_stream(stream_config(rate, horizon));
   const auto s = e.add_stream(stream_config(rate, kSmallLatency));
-  sinks::MemorySink sink;
   e.add_sink(sink);
   std::vector<engine::ReplayStream> streams{{&e.input(h), signal, phonemes, 0.0, release},
                                             {&e.input(s), signal, phonemes, 0.0, release}};
@@ -203,10 +203,10 @@ void check_live_frames(audio::AudioBackend backend, const std::string& client_na
   const double horizon = model_horizon(rate);
 
   // The live engine: the same two streams as the replay.
+  sinks::MemorySink sink;  // outlives the engine (whose destructor still writes to it)
   engine::Engine live;
   const auto h = live.add_stream(stream_config(rate, horizon));
   const auto s = live.add_stream(stream_config(rate, kSmallLatency));
-  sinks::MemorySink sink;
   live.add_sink(sink);
   live.start();
   engine::StreamInput* in_h = &live.input(h);
