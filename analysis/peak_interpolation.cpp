@@ -1,7 +1,10 @@
 #include "peak_interpolation.h"
 
+#include "lanes.h"
+
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 
@@ -53,9 +56,65 @@ const StepTable& step_table() {
 }
 const StepTable& kWarmStepTable = step_table();  // built at load time, not in a real-time call
 
+// For the common depths (<= 70: sinc-30 and sinc-70) the window's cosine at term n is
+// cos(a + n step) = cos(a) cos(n step) - sin(a) sin(n step), with cos(n step), sin(n step)
+// tabulated: the terms no longer depend on each other and go four at a time.
+struct WindowTable {
+  static constexpr int kMaxDepth = 70;
+  double cos_n[kMaxDepth + 1][kMaxDepth + 4], sin_n[kMaxDepth + 1][kMaxDepth + 4];
+  WindowTable() {
+    for (int d = 1; d <= kMaxDepth; ++d) {
+      const double step = std::numbers::pi / (static_cast<double>(d) + 0.5);
+      for (int n = 0; n < kMaxDepth + 4; ++n) {
+        cos_n[d][n] = std::cos(n * step);
+        sin_n[d][n] = std::sin(n * step);
+      }
+    }
+  }
+};
+
+const WindowTable& window_table() {
+  static const WindowTable table;
+  return table;
+}
+const WindowTable& kWarmWindowTable = window_table();
+
+using Doubles = double __attribute__((vector_size(32)));
+
+// One half of the sum: sum over n < depth of y(first + dir n) * s_n (1 + cos(a + n step)) / (a + n pi),
+// s_n = half_sin (-1)^n, a = phase of the first term.
+[[gnu::always_inline]] inline double table_half_sum(std::span<const double> y, long first, int dir, long depth,
+                                                    double a, double half_sin, double window_depth) noexcept {
+  const WindowTable& t = window_table();
+  const double* cn = t.cos_n[depth];
+  const double* sn = t.sin_n[depth];
+  const double ca = std::cos(a / window_depth), sa = std::sin(a / window_depth);
+  const double pi = std::numbers::pi;
+  const Doubles sign = {half_sin, -half_sin, half_sin, -half_sin};
+  const Doubles offsets = {0.0, pi, 2.0 * pi, 3.0 * pi};
+  Doubles sum = {};
+  long n = 0;
+  for (; n + 4 <= depth; n += 4) {
+    const long i = first + dir * n;
+    const Doubles yv = {at(y, i), at(y, i + dir), at(y, i + 2 * dir), at(y, i + 3 * dir)};
+    Doubles c, s;
+    std::memcpy(&c, cn + n, sizeof c);
+    std::memcpy(&s, sn + n, sizeof s);
+    const Doubles phase = (a + static_cast<double>(n) * pi) + offsets;
+    sum += yv * (sign / phase * (1.0 + (ca * c - sa * s)));
+  }
+  double total = (sum[0] + sum[1]) + (sum[2] + sum[3]);
+  for (; n < depth; ++n) {
+    const double sign_n = (n % 2 == 0) ? half_sin : -half_sin;
+    const double phase = a + static_cast<double>(n) * pi;
+    total += at(y, first + dir * n) * (sign_n / phase * (1.0 + (ca * cn[n] - sa * sn[n])));
+  }
+  return total;
+}
+
 }  // namespace
 
-double interpolate_sinc(std::span<const double> y, double x, int max_depth) noexcept {
+JALI_WIDE_VECTOR_CLONES double interpolate_sinc(std::span<const double> y, double x, int max_depth) noexcept {
   const long n = static_cast<long>(y.size());
   if (n < 1) return std::numeric_limits<double>::quiet_NaN();
   if (x < 1.0) return at(y, 1);
@@ -85,6 +144,9 @@ double interpolate_sinc(std::span<const double> y, double x, int max_depth) noex
     cos_step = std::cos(step);
   }
   const double half_sin = 0.5 * std::sin(pi * (x - midleft));
+  if (depth <= WindowTable::kMaxDepth)
+    return table_half_sum(y, midleft, -1, depth, pi * (x - midleft), half_sin, window_depth) +
+           table_half_sum(y, midright, +1, depth, pi * (midright - x), half_sin, window_depth);
   // The two halves advance together: two independent recurrences keep the pipeline busy.
   HalfSum left(midleft, pi * (x - midleft), half_sin, window_depth);
   HalfSum right(midright, pi * (midright - x), half_sin, window_depth);
