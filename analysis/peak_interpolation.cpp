@@ -61,11 +61,11 @@ const StepTable& kWarmStepTable = step_table();  // built at load time, not in a
 // tabulated: the terms no longer depend on each other and go four at a time.
 struct WindowTable {
   static constexpr int kMaxDepth = 70;
-  double cos_n[kMaxDepth + 1][kMaxDepth + 4], sin_n[kMaxDepth + 1][kMaxDepth + 4];
-  WindowTable() {
+  double cos_n[kMaxDepth + 1][kMaxDepth], sin_n[kMaxDepth + 1][kMaxDepth];  // n < d used
+  WindowTable() : cos_n{}, sin_n{} {
     for (int d = 1; d <= kMaxDepth; ++d) {
       const double step = std::numbers::pi / (static_cast<double>(d) + 0.5);
-      for (int n = 0; n < kMaxDepth + 4; ++n) {
+      for (int n = 0; n < d; ++n) {
         cos_n[d][n] = std::cos(n * step);
         sin_n[d][n] = std::sin(n * step);
       }
