@@ -1,6 +1,7 @@
 // `jali live`: a capture device (PortAudio or RtAudio) into one engine stream. Phoneme events
 // come from the live recognizer (default: pocketsphinx on the same audio, speech::RecognizerFeed),
-// or as JSON lines on stdin (docs/phoneme-events.md), or nowhere (--phonemes-from none). Frames
+// or as JSON lines on stdin (docs/phoneme-events.md), or as OSC messages (--phonemes-from osc,
+// engine::OscIngest on --listen; docs/protocol.md), or nowhere (--phonemes-from none). Frames
 // go to CSV / JSON lines, over UDP/OSC (--osc, e.g. VMC to VSeeFace), and to a terminal meter.
 // Runs until Ctrl-C, --seconds, or (with --phonemes-from stdin) the end of stdin. Without a
 // usable input device it fails at once with one line naming the devices the backend found.
@@ -25,6 +26,7 @@
 
 #include "runtime/audio/devices.h"
 #include "runtime/engine/engine.h"
+#include "runtime/engine/osc_ingest.h"
 #include "runtime/input_error.h"
 #include "runtime/rt/wall_clock.h"
 #include "net/destinations.h"
@@ -128,7 +130,7 @@ class LineIngest {
 int run_live(int argc, char** argv) {
   CLI::App app{"Lip sync from a capture device, phonemes recognized from it (or JSON lines on stdin)", "jali live"};
   std::string backend_name = "portaudio", device, phonemes_from = "recognizer", csv_path, jsonl_path,
-              client_name = "jali";
+              client_name = "jali", listen = "127.0.0.1:39571";
   std::optional<double> latency_option;
   double deadline_ms = 2.0, fps = 60.0, seconds = 0.0, stats_interval = 0.0;
   int rate = 0;
@@ -141,8 +143,9 @@ int run_live(int argc, char** argv) {
   app.add_option("--client-name", client_name, "JACK client name (JACK backends)");
   app.add_option("--phonemes-from", phonemes_from,
                  "where phoneme events come from: recognizer (pocketsphinx on the captured audio), "
-                 "stdin (JSON lines), none")
-      ->check(CLI::IsMember({"recognizer", "stdin", "none"}));
+                 "stdin (JSON lines), osc (OSC/UDP on --listen), none")
+      ->check(CLI::IsMember({"recognizer", "stdin", "osc", "none"}));
+  app.add_option("--listen", listen, "with --phonemes-from osc: HOST:PORT to receive OSC phoneme events on");
   std::vector<std::string> osc, profiles, maps;
   bool meter = false;
   app.add_option("--osc", osc, "publish frames over UDP/OSC to HOST:PORT (repeatable; IPv6 as [addr]:port)");
@@ -221,11 +224,19 @@ int run_live(int argc, char** argv) {
     feed = std::make_unique<jali::speech::RecognizerFeed>(fc, engine.input(id));
   }
 
-  const char* source_text = phonemes_from == "recognizer" ? "phonemes recognized from the audio (pocketsphinx)"
-                            : phonemes_from == "stdin"    ? "phonemes from stdin"
-                                                          : "no phoneme input (mouth stays neutral)";
+  // OSC ingest binds now, so a taken port fails before any audio flows.
+  std::unique_ptr<jali::engine::OscIngest> osc_ingest;
+  if (phonemes_from == "osc") {
+    jali::engine::OscIngestConfig ic;
+    ic.listen = listen;
+    osc_ingest = std::make_unique<jali::engine::OscIngest>(ic, engine);
+  }
+  const std::string source_text = phonemes_from == "recognizer" ? "phonemes recognized from the audio (pocketsphinx)"
+                                  : phonemes_from == "stdin"    ? "phonemes from stdin"
+                                  : phonemes_from == "osc"      ? "phonemes from " + osc_ingest->description()
+                                                                : "no phoneme input (mouth stays neutral)";
   std::fprintf(stderr, "jali live: %s, latency %.0f ms, %s\n", source->description().c_str(), latency_ms,
-               source_text);
+               source_text.c_str());
   std::signal(SIGUSR1, on_sigusr1);
   std::signal(SIGINT, on_sigint);
   std::signal(SIGTERM, on_sigint);
@@ -235,6 +246,7 @@ int run_live(int argc, char** argv) {
     ingest.emplace(STDIN_FILENO, engine.input(id));
     ingest->start();
   }
+  if (osc_ingest) osc_ingest->start();
   if (feed) {
     feed->start();
     // Fan-out: the same block to the engine and to the recognizer's ring (two real-time safe
@@ -265,6 +277,7 @@ int run_live(int argc, char** argv) {
   source->stop();  // no callback runs after this: the audio producer has ended
   // The recognizer's last events go in before the stream ends (they would be lost after).
   if (feed) feed->finish();
+  if (osc_ingest) osc_ingest->stop();
   engine.input(id).end_of_input(jali::rt::steady_now_ns());
   if (ingest) ingest->stop();
   engine.wait_finished(std::chrono::seconds(5));
@@ -288,6 +301,16 @@ int run_live(int argc, char** argv) {
                  static_cast<unsigned long long>(r.dropped_samples), static_cast<unsigned long long>(r.gap_samples),
                  static_cast<unsigned long long>(r.events_refused));
     if (!r.error.empty()) std::fprintf(stderr, "jali live: error: recognizer: %s\n", r.error.c_str());
+  }
+  if (osc_ingest) {
+    const auto is = osc_ingest->stats();
+    std::fprintf(stderr,
+                 "jali live: osc ingest: %llu packets, %llu phonemes, %llu dropped, %llu malformed, %llu bad "
+                 "(address, arguments or values), %llu for an unknown stream\n",
+                 static_cast<unsigned long long>(is.packets), static_cast<unsigned long long>(is.phonemes),
+                 static_cast<unsigned long long>(is.dropped), static_cast<unsigned long long>(is.malformed + is.oversized),
+                 static_cast<unsigned long long>(is.unknown_address + is.bad_arguments + is.bad_values),
+                 static_cast<unsigned long long>(is.unknown_stream));
   }
   if (osc_sink) {
     const auto ps = osc_sink->stats();

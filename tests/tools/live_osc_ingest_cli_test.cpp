@@ -1,0 +1,73 @@
+// `jali live --phonemes-from osc`: phoneme events sent with liblo's oscsend to --listen reach the
+// live stream (JACK dummy server as the capture device): the exit line counts them, and the
+// MBP viseme rises around the M that was sent.
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <sstream>
+#include <thread>
+
+#include "tools/cli_support.h"
+
+namespace {
+
+bool jack_running() { return std::system("jack_lsp >/dev/null 2>&1") == 0; }
+
+bool has_ports(const std::string& client) {
+  return std::system(("jack_lsp 2>/dev/null | grep -q '^" + client + ":'").c_str()) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("jali live --phonemes-from osc: oscsend phonemes shape the live frames", "[live][osc]") {
+  if (!jack_running()) {
+    WARN("SKIPPED: no JACK server running (source tools/scripts/jack-dummy.sh; start_jack_dummy)");
+    SUCCEED("skipped: no JACK server");
+    return;
+  }
+  const auto dir = jali::test::temp_dir("live-osc-ingest");
+  const std::string client = "jali-osc-live-" + std::to_string(::getpid());
+  const std::string port = "39694";
+  const auto csv = dir / "live.csv", err = dir / "live.err", rc = dir / "live.rc";
+  const std::string live = std::string(JALI_BINARY) + " live --device system --client-name " + client +
+                           " --phonemes-from osc --listen 127.0.0.1:" + port + " --seconds 5 --csv '" +
+                           csv.string() + "'";
+  REQUIRE(std::system(("( timeout 60 " + live + " 2>'" + err.string() + "'; echo $? > '" + rc.string() + "' ) &").c_str()) == 0);
+  for (int i = 0; i < 100 && !has_ports(client); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  INFO(jali::test::slurp(err));
+  REQUIRE(has_ports(client));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // Media time of the stream is ~0.5 s now: these are ahead of the audio, as an aligner's are
+  // not, but as a TTS engine's are.
+  REQUIRE(std::system(("oscsend 127.0.0.1 " + port + " /jali/phoneme isffiii 0 M 2.5 2.6 0 0 1").c_str()) == 0);
+  REQUIRE(std::system(("oscsend 127.0.0.1 " + port + " /jali/phoneme isffiii 0 AA1 2.6 2.9 0 0 2").c_str()) == 0);
+  for (int i = 0; i < 300 && !std::filesystem::exists(rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  REQUIRE(std::filesystem::exists(rc));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const std::string log = jali::test::slurp(err);
+  std::printf("\n%s", log.c_str());
+  CHECK(std::stoi(jali::test::slurp(rc)) == 0);
+  CHECK(log.find("phonemes from OSC ingest on 127.0.0.1:" + port) != std::string::npos);
+  CHECK(log.find("osc ingest: 2 packets, 2 phonemes, 0 dropped") != std::string::npos);
+
+  // MBP (column 4 + index 18 of the 21 visemes) peaks inside 2.4..2.7 s.
+  std::istringstream in(jali::test::slurp(csv));
+  std::string line;
+  std::getline(in, line);
+  double peak = 0, peak_t = -1;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string cell;
+    std::vector<double> v;
+    while (std::getline(row, cell, ',')) v.push_back(std::stod(cell));
+    if (v.size() >= 4 + 21 && v[4 + 18] > peak) {
+      peak = v[4 + 18];
+      peak_t = v[0];
+    }
+  }
+  std::printf("MBP peak %.2f at %.3f s\n", peak, peak_t);
+  CHECK(peak > 0.3);
+  CHECK(peak_t >= 2.4);
+  CHECK(peak_t <= 2.7);
+  std::filesystem::remove_all(dir);
+}
