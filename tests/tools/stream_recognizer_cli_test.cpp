@@ -266,3 +266,13 @@ TEST_CASE("jali stream: several AUDIO without --phonemes, each with its own reco
   CHECK(std::filesystem::exists(dir / "ev.s1.jsonl"));
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("jali stream --meter adds the terminal meter as one more sink", "[stream][meter]") {
+  const std::string base = jali::test::corpus("espeak_bilabial");
+  const auto r = run_jali("stream " + base + ".wav --phonemes " + base + ".TextGrid --latency 700 --meter");
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  // Not a terminal here: one plain line per 0.5 s of media time, then the summary.
+  CHECK(r.err.find("meter: t=0.500") != std::string::npos);
+  CHECK(r.err.find("meter: stream 0, 111 frames") != std::string::npos);
+}
