@@ -158,6 +158,9 @@ int run_stream(int argc, char** argv) {
     throw jali::InputError("give one --phonemes FILE per AUDIO, or none to recognize the phonemes of every AUDIO (" +
                            std::to_string(audio_paths.size()) + " audio, " + std::to_string(phoneme_paths.size()) +
                            " phoneme files; mixing recognized and given phonemes is not supported)");
+  if (recognized && aligner_lag_ms > 0.0)
+    throw jali::InputError("--aligner-lag simulates an aligner for --phonemes files; recognized phonemes are "
+                           "released when the recognizer has them");
   if (!recognized && !phonemes_out.empty())
     throw jali::InputError("--phonemes-out writes recognized phonemes: it needs AUDIO without --phonemes");
   if (streams > 1 && audio_paths.size() != 1)

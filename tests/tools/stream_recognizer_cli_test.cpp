@@ -248,6 +248,9 @@ TEST_CASE("jali stream: mixing recognized and given phonemes is refused with a c
   const auto out = run_jali("stream " + a + ".wav --phonemes " + a + ".TextGrid --phonemes-out /tmp/x.jsonl");
   CHECK(out.exit_code == 2);
   CHECK(out.err.find("--phonemes-out") != std::string::npos);
+  const auto lag = run_jali("stream " + a + ".wav --aligner-lag 50");
+  CHECK(lag.exit_code == 2);
+  CHECK(lag.err.find("--aligner-lag") != std::string::npos);
 }
 
 TEST_CASE("jali stream: several AUDIO without --phonemes, each with its own recognizer", "[stream][recognizer]") {
