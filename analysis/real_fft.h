@@ -1,23 +1,22 @@
 #pragma once
-// A real-input FFT for the two spectra the analysis needs (pitch autocorrelation, high-band
-// energy), written for speed at the sizes used: n = 2 * 2^a * 3^b (256 .. 768).
+// The real-input FFT behind the analysis's two spectra (pitch autocorrelation, high-band
+// energy): KissFFT's real transform (kiss_fftr), wrapped for the two things we ask of it.
+// Setup allocates (constructor only); the transforms are noexcept and allocation-free.
 //
-// The n real samples are packed into n/2 complex ones (even + i odd) and transformed by a
-// mixed-radix (4, 2, 3) Stockham FFT on separate real/imaginary arrays; every stage after
-// the first works on runs of 4 or more consecutive values, done 4 at a time with compiler
-// vector types (SSE/NEON, or plain scalar code where there are none). About 3x faster
-// than KissFFT's float real transform at these sizes; same float precision.
-//
-// Allocation in the constructor only; the transforms are noexcept.
+// Sizes: any even n (the analysis uses 2 * 2^a * 3^b, 256 .. 768, which KissFFT factors into
+// its fast radix 4/2/3 butterflies).
+#include <memory>
 #include <span>
 #include <vector>
+
+struct kiss_fftr_state;
 
 namespace jali::analysis {
 
 class RealFft {
  public:
   RealFft() = default;
-  // n even, n/2 a product of 2s and 3s; throws std::invalid_argument otherwise.
+  // n even and >= 2; throws std::invalid_argument otherwise.
   explicit RealFft(int n);
 
   int size() const noexcept { return n_; }
@@ -30,20 +29,12 @@ class RealFft {
   void inverse_real_even(std::span<const float> p, std::span<float> y) noexcept;
 
  private:
-  struct Stage {
-    int radix = 4, m = 1, s = 1;  // m butterflies per sequence, s interleaved sequences
-    std::size_t twiddles = 0;     // offset of this stage's (radix - 1) * m twiddles
-    bool first4 = false;          // radix-4 first stage done four butterflies at a time
+  struct FreeKiss {
+    void operator()(kiss_fftr_state* cfg) const noexcept;
   };
-  // Forward complex DFT of the n/2 values (re, im), in place in the sense that the result
-  // is returned as pointers into the work buffers.
-  void complex_forward(float* re, float* im, const float** out_re, const float** out_im) noexcept;
-
-  int n_ = 0, half_ = 0;
-  std::vector<Stage> stages_;
-  std::vector<float> tw_re_, tw_im_;    // stage twiddles
-  std::vector<float> rot_re_, rot_im_;  // exp(-2 pi i k / n), k = 0..n/2, for the real packing
-  std::vector<float> a_re_, a_im_, b_re_, b_im_;
+  int n_ = 0;
+  std::unique_ptr<kiss_fftr_state, FreeKiss> forward_, inverse_;
+  std::vector<float> spectrum_;  // n/2 + 1 interleaved (re, im) pairs, kiss_fft_cpx layout
 };
 
 }  // namespace jali::analysis

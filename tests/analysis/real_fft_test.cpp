@@ -83,7 +83,9 @@ TEST_CASE("RealFft power spectrum of a bin range writes only that range", "[anal
   }
 }
 
-TEST_CASE("RealFft rejects sizes it cannot factor", "[analysis][fft]") {
+TEST_CASE("RealFft rejects odd and empty sizes", "[analysis][fft]") {
   CHECK_THROWS_AS(jali::analysis::RealFft(7), std::invalid_argument);
-  CHECK_THROWS_AS(jali::analysis::RealFft(20), std::invalid_argument);  // 10 = 2 x 5
+  CHECK_THROWS_AS(jali::analysis::RealFft(0), std::invalid_argument);
+  CHECK_THROWS_AS(jali::analysis::RealFft(-4), std::invalid_argument);
+  CHECK(jali::analysis::RealFft(20).size() == 20);  // KissFFT factors 5 too
 }
