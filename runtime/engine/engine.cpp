@@ -147,8 +147,10 @@ EngineStats Engine::stats() const {
     t.latency_max_ns = c.latency_max_ns.load(std::memory_order_relaxed);
     const std::int64_t sum = c.latency_sum_ns.load(std::memory_order_relaxed);
     t.latency_mean_ns = t.frames > 0 ? static_cast<double>(sum) / static_cast<double>(t.frames) : 0.0;
-    t.latency_p50_ns = c.latency.quantile_ns(0.5);
-    t.latency_p99_ns = c.latency.quantile_ns(0.99);
+    // A quantile is its bucket's upper bound, which can lie above the largest value recorded:
+    // never report a percentile above the exact maximum.
+    t.latency_p50_ns = std::min(c.latency.quantile_ns(0.5), t.latency_max_ns);
+    t.latency_p99_ns = std::min(c.latency.quantile_ns(0.99), t.latency_max_ns);
     out.streams.push_back(t);
   }
   return out;
