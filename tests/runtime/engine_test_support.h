@@ -65,6 +65,9 @@ struct RunOptions {
 inline EngineRun run_engine(const Utterance& u, const RunOptions& options) {
   engine::EngineConfig ec;
   ec.workers = options.workers;
+  // Declared before the engine: if anything below throws, the engine's destructor still
+  // drains into a sink that exists.
+  sinks::MemorySink sink;
   engine::Engine e(ec);
   std::vector<engine::ReplayStream> replay;
   for (int i = 0; i < options.streams; ++i) {
@@ -81,7 +84,6 @@ inline EngineRun run_engine(const Utterance& u, const RunOptions& options) {
     const auto id = e.add_stream(sc);
     replay.push_back({&e.input(id), u.clip.samples, u.speech.phonemes, options.aligner_lag});
   }
-  sinks::MemorySink sink;
   e.add_sink(sink);
   engine::ReplayConfig rc;
   rc.realtime = options.realtime;
