@@ -4,8 +4,12 @@ namespace jali {
 
 StreamingCoarticulator::StreamingCoarticulator(const ModelParams& params, const VisemeTable& table,
                                                std::size_t max_pending,
-                                               std::size_t pulses_per_channel)
-    : solver_(params, table, max_pending), sampler_(params, table, pulses_per_channel) {}
+                                               std::size_t pulses_per_channel, bool preview)
+    : solver_(params, table, max_pending), sampler_(params, table, pulses_per_channel) {
+  if (preview)
+    preview_.emplace(Preview{CoarticulationSolver(params, table, max_pending),
+                             FrameSampler(params, table, pulses_per_channel), true});
+}
 
 void StreamingCoarticulator::pump() noexcept {
   for (;;) {
@@ -20,6 +24,7 @@ void StreamingCoarticulator::pump() noexcept {
 CoarticulationSolver::PushResult StreamingCoarticulator::push(const PhonemeEvent& e) noexcept {
   const auto r = solver_.push(e);
   pump();
+  if (preview_) preview_->stale = true;
   return r;
 }
 
@@ -31,11 +36,33 @@ void StreamingCoarticulator::finish() noexcept {
 void StreamingCoarticulator::reset() noexcept {
   solver_.reset();
   sampler_.reset();
+  if (preview_) preview_->stale = true;
+}
+
+// The preview starts from what the real sampler holds now (pulses of finalized articulations
+// still in reach) and adds what a finish() of a copy of the solver would finalize.
+void StreamingCoarticulator::rebuild_preview() noexcept {
+  Preview& p = *preview_;
+  p.stale = false;
+  p.sampler.assign_pulses(sampler_);
+  if (!p.solver.assign_state(solver_) || p.solver.finished()) return;
+  p.solver.finish();
+  for (;;) {
+    const std::size_t n = p.solver.drain(scratch_);
+    for (std::size_t i = 0; i < n; ++i) p.sampler.add(scratch_[i]);
+    const std::size_t m = p.solver.drain_constraints(cscratch_);
+    for (std::size_t i = 0; i < m; ++i) p.sampler.add(cscratch_[i]);
+    if (n < scratch_.size() && m < cscratch_.size()) break;
+  }
 }
 
 bool StreamingCoarticulator::sample(MediaTime t, float ja, float li, Frame& out) noexcept {
   sampler_.sample(t, ja, li, out);
-  return t <= solver_.settled_until();
+  const bool final = t <= solver_.settled_until();
+  if (final || !preview_) return final;
+  if (preview_->stale) rebuild_preview();
+  preview_->sampler.sample(t, ja, li, out);
+  return false;
 }
 
 }  // namespace jali

@@ -3,7 +3,16 @@
 // offline render use (STYLE habit 6: one solver, two drivers). push() feeds the solver and moves
 // everything it finalizes into the sampler; sample() reports whether the frame is final.
 // Same real-time contract as its parts: allocation only in the constructor.
+//
+// Preview (streaming with a short look-ahead): a frame after settled_until() is provisional,
+// and the sampler alone knows only the articulations whose context is complete, so a vowel
+// whose next-but-one phoneme has not arrived would show nothing at all. With `preview` on, a
+// provisional frame is sampled instead from a what-if copy of the solver that was told the
+// input ends here: every phoneme known so far contributes its articulation as if it were the
+// last one. The copy is remade (buffers reused, no allocation) only after a push. Later input
+// may still change those frames (they stay provisional); final frames are unaffected.
 #include <array>
+#include <optional>
 
 #include "coarticulation/frame_sampler.h"
 #include "coarticulation/solver.h"
@@ -14,7 +23,8 @@ class StreamingCoarticulator {
  public:
   // pulses_per_channel bounds how far input may run ahead of sampling (FrameSampler).
   StreamingCoarticulator(const ModelParams& params, const VisemeTable& table,
-                         std::size_t max_pending = 256, std::size_t pulses_per_channel = 256);
+                         std::size_t max_pending = 256, std::size_t pulses_per_channel = 256,
+                         bool preview = false);
 
   CoarticulationSolver::PushResult push(const PhonemeEvent& e) noexcept;
   void finish() noexcept;
@@ -22,7 +32,8 @@ class StreamingCoarticulator {
 
   // Frames at t <= settled_until() are final (equal to the offline render).
   MediaTime settled_until() const noexcept { return solver_.settled_until(); }
-  // t nondecreasing. Returns t <= settled_until(): false means later input may still change it.
+  // t nondecreasing. Returns t <= settled_until(): false means later input may still change it
+  // (with preview on, such a frame shows every phoneme known so far).
   bool sample(MediaTime t, float ja, float li, Frame& out) noexcept;
 
   const CoarticulationSolver& solver() const noexcept { return solver_; }
@@ -30,9 +41,16 @@ class StreamingCoarticulator {
 
  private:
   void pump() noexcept;
+  void rebuild_preview() noexcept;
 
   CoarticulationSolver solver_;
   FrameSampler sampler_;
+  struct Preview {
+    CoarticulationSolver solver;
+    FrameSampler sampler;
+    bool stale = true;  // a push happened since it was made
+  };
+  std::optional<Preview> preview_;
   std::array<Articulation, 32> scratch_{};
   std::array<Constraint, 32> cscratch_{};
 };

@@ -1,5 +1,6 @@
 #include "coarticulation/frame_sampler.h"
 
+#include <algorithm>
 #include <span>
 
 namespace jali {
@@ -52,6 +53,16 @@ void FrameSampler::sample(MediaTime t, float ja, float li, Frame& out) noexcept 
 void FrameSampler::reset() noexcept {
   for (auto& c : channels_) c.size = 0;
   dropped_ = 0;
+}
+
+void FrameSampler::assign_pulses(const FrameSampler& other) noexcept {
+  for (std::size_t ch = 0; ch < channels_.size(); ++ch) {
+    Channel& c = channels_[ch];
+    const Channel& o = other.channels_[ch];
+    c.size = std::min(o.size, c.pulses.size());
+    dropped_ += o.size - c.size;
+    std::copy(o.pulses.begin(), o.pulses.begin() + static_cast<std::ptrdiff_t>(c.size), c.pulses.begin());
+  }
 }
 
 std::size_t FrameSampler::active() const noexcept {

@@ -32,6 +32,9 @@ class FrameSampler {
   // t nondecreasing across calls. Fills out.t, ja, li, jaw, visemes.
   void sample(MediaTime t, float ja, float li, Frame& out) noexcept;
   void reset() noexcept;
+  // Hold exactly the pulses `other` holds now (made with the same parameters and table). Pulses
+  // beyond this sampler's capacity are dropped and counted. No allocation.
+  void assign_pulses(const FrameSampler& other) noexcept;
 
   std::uint64_t dropped() const noexcept { return dropped_; }
   std::size_t active() const noexcept;  // pulses held now

@@ -44,6 +44,32 @@ void CoarticulationSolver::reset() noexcept {
   counters_ = Counters{};
 }
 
+bool CoarticulationSolver::assign_state(const CoarticulationSolver& other) noexcept {
+  if (events_.size() != other.events_.size() || out_.size() != other.out_.size() ||
+      cout_.size() != other.cout_.size())
+    return false;
+  std::copy(other.events_.begin(), other.events_.end(), events_.begin());
+  count_ = other.count_;
+  resolved_ = other.resolved_;
+  finished_ = other.finished_;
+  runs_ = other.runs_;
+  // Only the queued (not yet drained) entries of the output rings matter.
+  out_head_ = other.out_head_;
+  out_size_ = other.out_size_;
+  for (std::size_t i = 0; i < out_size_; ++i) {
+    const std::size_t at = (out_head_ + i) % out_.size();
+    out_[at] = other.out_[at];
+  }
+  cout_head_ = other.cout_head_;
+  cout_size_ = other.cout_size_;
+  for (std::size_t i = 0; i < cout_size_; ++i) {
+    const std::size_t at = (cout_head_ + i) % cout_.size();
+    cout_[at] = other.cout_[at];
+  }
+  counters_ = other.counters_;
+  return true;
+}
+
 CoarticulationSolver::PushResult CoarticulationSolver::push(const PhonemeEvent& e) noexcept {
   const bool valid = static_cast<int>(e.phoneme) < kPhonemeCount &&
                      static_cast<int>(e.stress) <= 2 && std::isfinite(e.start.seconds) &&

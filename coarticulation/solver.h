@@ -44,6 +44,11 @@ class CoarticulationSolver {
   void finish() noexcept;
   // Forget everything (keeps the buffers and the counters' storage; counters are zeroed).
   void reset() noexcept;
+  // Become a copy of `other`'s input and output state, for a what-if finish() (the streaming
+  // preview of frames whose context is still unknown). Both must have been made with the same
+  // parameters, table and max_pending (false, and nothing changes, when the buffers differ).
+  // Copies into the buffers this solver already has: no allocation.
+  bool assign_state(const CoarticulationSolver& other) noexcept;
 
   // Finalized articulations (ARTICULATE calls), in order of finalization; returns how many were
   // written. Call until it returns less than out.size() to empty the queue.

@@ -46,6 +46,10 @@ struct PipelineConfig {
   // built from on-time input (their steepest ramps are ~25/s); it turns the jump a late phoneme
   // would cause into a shortened onset.
   double max_slew_per_second = 40.0;
+  // Streaming: a frame released before it is final shows every phoneme known so far, as if
+  // the input ended there (StreamingCoarticulator's preview). false: only articulations whose
+  // context is complete (a vowel waiting for its next-but-one phoneme shows nothing).
+  bool preview_provisional = true;
   std::uint32_t stream_id = 0;
   std::size_t max_pending_phonemes = 512;
 };
