@@ -29,15 +29,13 @@
 #include "runtime/engine/osc_ingest.h"
 #include "runtime/input_error.h"
 #include "runtime/rt/wall_clock.h"
-#include "net/destinations.h"
 #include "runtime/sinks/csv_sink.h"
 #include "runtime/sinks/jsonl_sink.h"
 #include "runtime/sinks/memory_sink.h"
-#include "runtime/sinks/osc_publisher_sink.h"
-#include "runtime/sinks/terminal_meter_sink.h"
 #include "runtime/sources/phoneme_events_jsonl.h"
 #include "runtime/speech/recognizer_feed.h"
 #include "tools/command.h"
+#include "tools/sink_options.h"
 
 namespace {
 
@@ -146,12 +144,8 @@ int run_live(int argc, char** argv) {
                  "stdin (JSON lines), osc (OSC/UDP on --listen), none")
       ->check(CLI::IsMember({"recognizer", "stdin", "osc", "none"}));
   app.add_option("--listen", listen, "with --phonemes-from osc: HOST:PORT to receive OSC phoneme events on");
-  std::vector<std::string> osc, profiles, maps;
-  bool meter = false;
-  app.add_option("--osc", osc, "publish frames over UDP/OSC to HOST:PORT (repeatable; IPv6 as [addr]:port)");
-  app.add_option("--profile", profiles, "profile per --osc destination: native, vmc, vmc1, arkit, arkit-osc, oculus, oculus-osc");
-  app.add_option("--map", maps, "retargeting map file per --osc destination (overrides the profile's)");
-  app.add_flag("--meter", meter, "show a live JA/LI and viseme meter on stderr");
+  jali::cli::SinkOptions sink_options;
+  jali::cli::add_sink_options(app, sink_options, "show a live JA/LI and viseme meter on stderr");
   app.add_option("--latency", latency_option,
                  "look-ahead L in ms (default: 500 with the recognizer, whose events come ~130 ms after each "
                  "phoneme's end; 40 otherwise)")
@@ -188,6 +182,9 @@ int run_live(int argc, char** argv) {
     throw jali::InputError(source->description() + ": sample rate " + std::to_string(sample_rate) +
                            " Hz is outside 16000..48000 Hz; ask for one with --rate");
 
+  // The sinks outlive the engine: its destructor still drains frames into them.
+  std::unique_ptr<jali::sinks::FrameSink> sink;
+  jali::cli::OscAndMeterSinks osc_and_meter;
   jali::engine::Engine engine;
   jali::engine::StreamConfig sc;
   sc.pipeline.sample_rate = sample_rate;
@@ -196,7 +193,6 @@ int run_live(int argc, char** argv) {
   sc.deadline_seconds = deadline_ms / 1000.0;
   sc.min_block_frames = 16;
   const auto id = engine.add_stream(sc);
-  std::unique_ptr<jali::sinks::FrameSink> sink;
   if (!csv_path.empty())
     sink = std::make_unique<jali::sinks::CsvSink>(std::map<std::uint32_t, std::string>{{id, csv_path}});
   else if (!jsonl_path.empty())
@@ -204,18 +200,7 @@ int run_live(int argc, char** argv) {
   else
     sink = std::make_unique<jali::sinks::MemorySink>(false);
   engine.add_sink(*sink);
-  std::unique_ptr<jali::sinks::OscPublisherSink> osc_sink;
-  if (!osc.empty()) {
-    jali::net::PublisherConfig pc;
-    pc.destinations = jali::net::destinations_from_options(osc, profiles, maps);
-    osc_sink = std::make_unique<jali::sinks::OscPublisherSink>(std::move(pc));
-    engine.add_sink(*osc_sink);
-  }
-  std::unique_ptr<jali::sinks::TerminalMeterSink> meter_sink;
-  if (meter) {
-    meter_sink = std::make_unique<jali::sinks::TerminalMeterSink>(stderr);
-    engine.add_sink(*meter_sink);
-  }
+  osc_and_meter.attach(sink_options, engine);
   // The recognizer loads its model (about 0.2 s) before any audio flows.
   std::unique_ptr<jali::speech::RecognizerFeed> feed;
   if (phonemes_from == "recognizer") {
@@ -312,14 +297,7 @@ int run_live(int argc, char** argv) {
                  static_cast<unsigned long long>(is.unknown_address + is.bad_arguments + is.bad_values),
                  static_cast<unsigned long long>(is.unknown_stream));
   }
-  if (osc_sink) {
-    const auto ps = osc_sink->stats();
-    std::fprintf(stderr, "jali live: osc: %llu frames published, %llu dropped, %llu datagrams sent, %llu not sent\n",
-                 static_cast<unsigned long long>(ps.frames_published),
-                 static_cast<unsigned long long>(ps.frames_dropped),
-                 static_cast<unsigned long long>(ps.datagrams_sent),
-                 static_cast<unsigned long long>(ps.datagrams_dropped + ps.send_errors));
-  }
+  osc_and_meter.print_exit_stats("jali live");
   for (const auto& e : engine.sink_errors()) std::fprintf(stderr, "jali live: error: %s\n", e.c_str());
   return engine.sink_errors().empty() ? 0 : 2;
 }

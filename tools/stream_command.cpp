@@ -31,17 +31,15 @@
 #include "runtime/engine/engine.h"
 #include "runtime/engine/replay_feeder.h"
 #include "runtime/input_error.h"
-#include "net/destinations.h"
 #include "runtime/sinks/csv_sink.h"
-#include "runtime/sinks/osc_publisher_sink.h"
 #include "runtime/sinks/jsonl_sink.h"
 #include "runtime/sinks/memory_sink.h"
-#include "runtime/sinks/terminal_meter_sink.h"
 #include "runtime/sources/phoneme_file.h"
 #include "runtime/speech/pocketsphinx_recognizer.h"
 #include "runtime/speech/pocketsphinx_scoring.h"
 #include "coarticulation/notation.h"
 #include "tools/command.h"
+#include "tools/sink_options.h"
 
 namespace {
 
@@ -132,12 +130,8 @@ int run_stream(int argc, char** argv) {
   app.add_option("--fps", fps, "frames per second")->check(CLI::Range(1.0, 1000.0));
   auto* csv = app.add_option("--csv", csv_path, "per-frame CSV (several streams: OUT.s<i>.csv)");
   app.add_option("--jsonl", jsonl_path, "per-frame JSON lines, all streams ('-' = stdout)")->excludes(csv);
-  std::vector<std::string> osc, profiles, maps;
-  app.add_option("--osc", osc, "publish frames over UDP/OSC to HOST:PORT (repeatable; IPv6 as [addr]:port)");
-  app.add_option("--profile", profiles, "profile per --osc destination: native, vmc, vmc1, arkit, arkit-osc, oculus, oculus-osc");
-  app.add_option("--map", maps, "retargeting map file per --osc destination (overrides the profile's)");
-  bool meter = false;
-  app.add_flag("--meter", meter, "show a live JA/LI and viseme meter of the first stream on stderr");
+  jali::cli::SinkOptions sink_options;
+  jali::cli::add_sink_options(app, sink_options, "show a live JA/LI and viseme meter of the first stream on stderr");
   app.add_option("--streams", streams, "replicas of the single AUDIO/--phonemes pair")->check(CLI::Range(1, 4096));
   app.add_option("--workers", workers, "engine worker threads")->check(CLI::Range(1, 256));
   app.add_option("--block", block, "samples per replayed audio block")->check(CLI::Range(1, 65536));
@@ -199,6 +193,9 @@ int run_stream(int argc, char** argv) {
         write_recognized(*inputs[i], jali::sinks::per_stream_path(phonemes_out, i, inputs.size()));
   }
 
+  // The sinks outlive the engine: its destructor still drains frames into them.
+  std::unique_ptr<jali::sinks::FrameSink> sink;
+  jali::cli::OscAndMeterSinks osc_and_meter;
   jali::engine::EngineConfig engine_config;
   engine_config.workers = workers;
   jali::engine::Engine engine(engine_config);
@@ -220,7 +217,6 @@ int run_stream(int argc, char** argv) {
     replay.push_back({&engine.input(id), in.clip.samples, in.speech.phonemes, aligner_lag_ms / 1000.0, in.release});
   }
 
-  std::unique_ptr<jali::sinks::FrameSink> sink;
   if (!csv_path.empty()) {
     std::map<std::uint32_t, std::string> files;
     for (std::size_t i = 0; i < count; ++i)
@@ -232,18 +228,7 @@ int run_stream(int argc, char** argv) {
     sink = std::make_unique<jali::sinks::MemorySink>(false);  // statistics only
   }
   engine.add_sink(*sink);
-  std::unique_ptr<jali::sinks::OscPublisherSink> osc_sink;
-  if (!osc.empty()) {
-    jali::net::PublisherConfig pc;
-    pc.destinations = jali::net::destinations_from_options(osc, profiles, maps);
-    osc_sink = std::make_unique<jali::sinks::OscPublisherSink>(std::move(pc));
-    engine.add_sink(*osc_sink);
-  }
-  std::unique_ptr<jali::sinks::TerminalMeterSink> meter_sink;
-  if (meter) {
-    meter_sink = std::make_unique<jali::sinks::TerminalMeterSink>(stderr);
-    engine.add_sink(*meter_sink);
-  }
+  osc_and_meter.attach(sink_options, engine);
 
   jali::engine::ReplayConfig rc;
   rc.realtime = realtime;
@@ -294,14 +279,7 @@ int run_stream(int argc, char** argv) {
                    jali::speech::quantile(in.lags_ms, 0.99), in.recognize_seconds);
     }
   }
-  if (osc_sink) {
-    const auto ps = osc_sink->stats();
-    std::fprintf(stderr, "jali stream: osc: %llu frames published, %llu dropped, %llu datagrams sent, %llu not sent\n",
-                 static_cast<unsigned long long>(ps.frames_published),
-                 static_cast<unsigned long long>(ps.frames_dropped),
-                 static_cast<unsigned long long>(ps.datagrams_sent),
-                 static_cast<unsigned long long>(ps.datagrams_dropped + ps.send_errors));
-  }
+  osc_and_meter.print_exit_stats("jali stream");
   for (const auto& e : engine.sink_errors()) std::fprintf(stderr, "jali stream: error: %s\n", e.c_str());
   if (!engine.sink_errors().empty()) return 2;
   return interrupted ? 130 : 0;
