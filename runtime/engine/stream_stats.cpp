@@ -55,7 +55,15 @@ std::string format_stats_line(const StreamStats& s) {
                 static_cast<double>(s.latency_max_ns) * 1e-6, s.audio_blocks_dropped,
                 s.audio_frames_dropped, s.phonemes_dropped, s.frames_dropped, s.gaps, s.gap_frames,
                 s.phonemes_accepted, s.phonemes_rejected, s.phonemes_late);
-  return buf;
+  std::string line = buf;
+  // Live controls only when a stream had any, so a stream without them prints what it always did.
+  if (s.controls_applied > 0 || s.controls_rejected > 0 || s.controls_dropped > 0) {
+    std::snprintf(buf, sizeof buf, "; controls %" PRIu64 " applied, %" PRIu64 " rejected, %" PRIu64 " dropped",
+                  s.controls_applied, s.controls_rejected, s.controls_dropped);
+    line += buf;
+  }
+  if (s.muted) line += "; muted";
+  return line;
 }
 
 }  // namespace jali::engine

@@ -52,7 +52,8 @@ struct EngineStats {
 
 // "stream 0: 180 frames, 0 deadline misses (D 2.0 ms), latency mean 0.05 ms p99 0.12 ms max
 // 0.31 ms; dropped: audio 0 blocks, phonemes 0, frames 0; gaps 0 (0 samples); phonemes 41
-// accepted, 0 rejected, 0 late"
+// accepted, 0 rejected, 0 late", then "; controls 5 applied, 0 rejected, 0 dropped" if any live
+// control arrived and "; muted" while muted.
 std::string format_stats_line(const StreamStats& s);
 
 }  // namespace jali::engine
