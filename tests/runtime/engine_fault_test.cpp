@@ -172,7 +172,7 @@ TEST_CASE("a stalled sink loses its own frames (counted); other sinks and the de
   const Utterance longer = repeat_utterance(u, 12);  // ~33 s, 2000 frames per stream
   for (int i = 0; i < 2; ++i) {
     const auto id = e.add_stream(config_for(longer));
-    replay.push_back({&e.input(id), longer.clip.samples, longer.speech.phonemes, 0.0});
+    replay.push_back(aligned_replay(e.input(id), longer));
   }
   engine::ReplayFeeder feeder(std::move(replay), {});
   e.start();

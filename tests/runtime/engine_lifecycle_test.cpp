@@ -94,7 +94,7 @@ TEST_CASE("every frame carries arrival and emit times; a tiny deadline is missed
   const auto id = e.add_stream(sc);
   sinks::MemorySink sink(false);
   e.add_sink(sink);
-  engine::ReplayFeeder feeder({{&e.input(id), u.clip.samples, u.speech.phonemes, 0.0}}, {});
+  engine::ReplayFeeder feeder({aligned_replay(e.input(id), u)}, {});
   e.start();
   feeder.start();
   feeder.join();

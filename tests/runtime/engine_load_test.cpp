@@ -31,6 +31,7 @@ struct LoadResult {
   long rss_end = 0;
   std::uint64_t invalid = 0;
   std::uint64_t breaks = 0;
+  std::string scheduling;
 };
 
 // `streams` replicas of `u` on `workers` workers; RSS sampled once `warm_fraction` of the frames
@@ -38,6 +39,9 @@ struct LoadResult {
 LoadResult run_load(const Utterance& u, int streams, int workers, bool realtime, double warm_fraction) {
   engine::EngineConfig ec;
   ec.workers = workers;
+  // Real time is the live case: workers at SCHED_FIFO, as `jali live` and `jali bench` run them
+  // (where refused, the run is at normal priority and the printed figures say so).
+  ec.realtime_priority = realtime ? 50 : 0;
   engine::Engine e(ec);
   std::vector<engine::ReplayStream> replay;
   for (int i = 0; i < streams; ++i) {
@@ -45,7 +49,7 @@ LoadResult run_load(const Utterance& u, int streams, int workers, bool realtime,
     sc.pipeline.sample_rate = u.clip.sample_rate;
     sc.pipeline.latency = 0.04;
     const auto id = e.add_stream(sc);
-    replay.push_back({&e.input(id), u.clip.samples, u.speech.phonemes, 0.0});
+    replay.push_back(aligned_replay(e.input(id), u));
   }
   sinks::MemorySink sink(false);
   e.add_sink(sink);
@@ -60,6 +64,7 @@ LoadResult run_load(const Utterance& u, int streams, int workers, bool realtime,
   while (static_cast<double>(e.stats().total().frames) < warm_fraction * expected_frames && !feeder.done())
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   r.rss_warm = rss_kib();
+  r.scheduling = e.scheduling();
   feeder.join();
   REQUIRE(e.wait_finished(std::chrono::seconds(600)));
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -77,14 +82,15 @@ LoadResult run_load(const Utterance& u, int streams, int workers, bool realtime,
 void print(const char* what, const LoadResult& r) {
   std::printf("\n%s: %.1f s of audio in %.2f s wall (%.1fx real time); %llu frames, %llu deadline misses, "
               "latency mean %.3f ms p99 %.3f ms max %.3f ms; drops: audio %llu, phonemes %llu, frames %llu; "
-              "RSS %ld -> %ld KiB (%+.2f %%)\n",
+              "RSS %ld -> %ld KiB (%+.2f %%); threads: %s\n",
               what, r.media, r.wall, r.media / r.wall, static_cast<unsigned long long>(r.total.frames),
               static_cast<unsigned long long>(r.total.deadline_misses), r.total.latency_mean_ns * 1e-6,
               r.total.latency_p99_ns * 1e-6, r.total.latency_max_ns * 1e-6,
               static_cast<unsigned long long>(r.total.audio_blocks_dropped),
               static_cast<unsigned long long>(r.total.phonemes_dropped),
               static_cast<unsigned long long>(r.total.frames_dropped), r.rss_warm, r.rss_end,
-              100.0 * static_cast<double>(r.rss_end - r.rss_warm) / static_cast<double>(r.rss_warm));
+              100.0 * static_cast<double>(r.rss_end - r.rss_warm) / static_cast<double>(r.rss_warm),
+              r.scheduling.c_str());
 }
 
 // `strict`: the acceptance figures (zero deadline misses, RSS growth < 1 %), meant for a machine

@@ -45,6 +45,18 @@ inline std::vector<Frame> offline_frames(const Utterance& u, double fps = 60.0) 
   return render_aligned_speech(u.clip, u.speech, o).frames;
 }
 
+// A replay stream of `u` whose phonemes the simulated aligner releases at end + aligner_lag
+// (no release_samples). Fields set by name, so a field added to ReplayStream needs no edit in
+// the tests. `u` must outlive the feeder (the stream holds spans of it).
+inline engine::ReplayStream aligned_replay(engine::StreamInput& input, const Utterance& u, double aligner_lag = 0.0) {
+  engine::ReplayStream r;
+  r.input = &input;
+  r.samples = u.clip.samples;
+  r.phonemes = u.speech.phonemes;
+  r.aligner_lag_seconds = aligner_lag;
+  return r;
+}
+
 struct EngineRun {
   std::vector<std::vector<Frame>> frames;  // per stream
   engine::EngineStats stats;
@@ -82,7 +94,7 @@ inline EngineRun run_engine(const Utterance& u, const RunOptions& options) {
       sc.pipeline.latency = probe.horizon();
     }
     const auto id = e.add_stream(sc);
-    replay.push_back({&e.input(id), u.clip.samples, u.speech.phonemes, options.aligner_lag});
+    replay.push_back(aligned_replay(e.input(id), u, options.aligner_lag));
   }
   e.add_sink(sink);
   engine::ReplayConfig rc;
