@@ -5,8 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include "net/input_error.h"
 #include "net/retarget_map.h"
-#include "runtime/input_error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
