@@ -69,21 +69,56 @@ engine::StreamStats stream_stats(const engine::Engine& e) { return e.stats().str
 
 std::uint64_t frames_out(const engine::Engine& e) { return stream_stats(e).frames; }
 
+// One engine stream (rate, latency L) into a MemorySink, the set-up every test here shares. The
+// sink is declared before the engine: the engine's destructor still drains frames into it.
+struct OneStream {
+  sinks::MemorySink sink;
+  engine::Engine e;
+
+  OneStream(int rate, double latency) {
+    e.add_stream(stream_config(rate, latency));
+    e.add_sink(sink);
+  }
+
+  // Pushes `audio` from `pos` to its end, ends the input and waits for the last frame.
+  void finish_input(const std::vector<float>& audio, std::size_t& pos) {
+    push_until(e.input(0), audio, pos, audio.size());
+    e.input(0).end_of_input(rt::steady_now_ns());
+    REQUIRE(e.wait_finished(30s));
+  }
+};
+
+// OneStream plus OSC ingest on a free loopback port (made after the engine's last add_stream, as
+// OscIngest asks; destroyed before the engine).
+struct OneStreamWithIngest : OneStream {
+  engine::OscIngest ingest;
+  std::uint16_t port;
+
+  OneStreamWithIngest(int rate, double latency, const engine::OscIngestConfig& config = any_port())
+      : OneStream(rate, latency), ingest(config, e), port(ingest.port()) {}
+
+  void start() {
+    e.start();
+    ingest.start();
+  }
+  // finish_input(), then the ingest and the engine stop: every counter is final.
+  void finish(const std::vector<float>& audio, std::size_t& pos) {
+    finish_input(audio, pos);
+    ingest.stop();
+    e.stop();
+  }
+};
+
 // Runs `audio` with `phonemes` (pushed up front) through one stream, no controls: the reference.
 std::vector<Frame> reference_frames(const std::vector<float>& audio, int rate, double latency,
                                     const std::vector<PhonemeEvent>& phonemes) {
-  engine::Engine e;
-  e.add_stream(stream_config(rate, latency));
-  sinks::MemorySink sink;
-  e.add_sink(sink);
-  e.start();
-  for (const auto& p : phonemes) e.input(0).push_phoneme(p, 0);
+  OneStream run(rate, latency);
+  run.e.start();
+  for (const auto& p : phonemes) run.e.input(0).push_phoneme(p, 0);
   std::size_t pos = 0;
-  push_until(e.input(0), audio, pos, audio.size());
-  e.input(0).end_of_input(rt::steady_now_ns());
-  REQUIRE(e.wait_finished(30s));
-  e.stop();
-  return sink.frames(0);
+  run.finish_input(audio, pos);
+  run.e.stop();
+  return run.sink.frames(0);
 }
 
 float max_over(const std::vector<Frame>& frames, std::size_t viseme, double from, double to) {
@@ -98,41 +133,31 @@ float max_over(const std::vector<Frame>& frames, std::size_t viseme, double from
 TEST_CASE("oscsend phoneme events reach a running engine: MBP rises around the sent M", "[osc_ingest][oscsend]") {
   const int rate = 16000;
   const std::vector<float> silence(static_cast<std::size_t>(2.0 * rate), 0.0f);
-  engine::Engine e;
-  e.add_stream(stream_config(rate, 0.2));
-  sinks::MemorySink sink;
-  e.add_sink(sink);
-  engine::OscIngest ingest(any_port(), e);
-  const std::uint16_t port = ingest.port();
-  CHECK(ingest.description() == "OSC ingest on 127.0.0.1:" + std::to_string(port));
-  e.start();
-  ingest.start();
+  OneStreamWithIngest run(rate, 0.2);
+  CHECK(run.ingest.description() == "OSC ingest on 127.0.0.1:" + std::to_string(run.port));
+  run.start();
   // ARPAbet with stress digits, as an aligner writes them, some with stress and word fields. The
   // solver settles a phoneme once the one after next is known, so the sender goes on past the
   // vowel (as an aligner keeps sending).
-  REQUIRE(oscsend(port, {"/jali/phoneme", "isff", "0", "sil", "0", "0.5"}) == 0);
-  REQUIRE(oscsend(port, {"/jali/phoneme", "isffiii", "0", "M", "0.5", "0.6", "0", "0", "1"}) == 0);
-  REQUIRE(oscsend(port, {"/jali/phoneme", "isffiii", "0", "AA1", "0.6", "0.9", "1", "0", "2"}) == 0);
-  REQUIRE(oscsend(port, {"/jali/phoneme/apple", "isff", "0", "%", "0.9", "1.4"}) == 0);
-  REQUIRE(oscsend(port, {"/jali/phoneme", "isffiii", "0", "T", "1.4", "1.5", "-1", "1", "3"}) == 0);
-  REQUIRE(oscsend(port, {"/jali/phoneme", "isff", "0", "sil", "1.5", "2.0"}) == 0);
-  REQUIRE(net::test::eventually([&] { return stream_stats(e).phonemes_queued == 6; }));
+  REQUIRE(oscsend(run.port, {"/jali/phoneme", "isff", "0", "sil", "0", "0.5"}) == 0);
+  REQUIRE(oscsend(run.port, {"/jali/phoneme", "isffiii", "0", "M", "0.5", "0.6", "0", "0", "1"}) == 0);
+  REQUIRE(oscsend(run.port, {"/jali/phoneme", "isffiii", "0", "AA1", "0.6", "0.9", "1", "0", "2"}) == 0);
+  REQUIRE(oscsend(run.port, {"/jali/phoneme/apple", "isff", "0", "%", "0.9", "1.4"}) == 0);
+  REQUIRE(oscsend(run.port, {"/jali/phoneme", "isffiii", "0", "T", "1.4", "1.5", "-1", "1", "3"}) == 0);
+  REQUIRE(oscsend(run.port, {"/jali/phoneme", "isff", "0", "sil", "1.5", "2.0"}) == 0);
+  REQUIRE(net::test::eventually([&] { return stream_stats(run.e).phonemes_queued == 6; }));
   std::size_t pos = 0;
-  push_until(e.input(0), silence, pos, silence.size());
-  e.input(0).end_of_input(rt::steady_now_ns());
-  REQUIRE(e.wait_finished(30s));
-  ingest.stop();
-  e.stop();
+  run.finish(silence, pos);
 
-  const auto s = ingest.stats();
+  const auto s = run.ingest.stats();
   CHECK(s.packets == 6);
   CHECK(s.phonemes == 6);
   CHECK(s.dropped == 0);
   CHECK(s.unknown_stream == 0);
-  const auto st = stream_stats(e);
+  const auto st = stream_stats(run.e);
   CHECK(st.phonemes_accepted == 6);
   CHECK(st.phonemes_rejected == 0);
-  const auto& frames = sink.frames(0);
+  const auto& frames = run.sink.frames(0);
   REQUIRE(frames.size() == 120);  // 2 s at 60 fps
   const float mbp_at_m = max_over(frames, kMBP, 0.35, 0.65);
   const float mbp_early = max_over(frames, kMBP, 0.0, 0.25);
@@ -175,50 +200,47 @@ TEST_CASE("oscsend JA/LI overrides take over the fields, release returns them, m
   const auto& audio = u.clip.samples;
   const std::vector<Frame> ref = reference_frames(audio, rate, latency, u.speech.phonemes);
 
-  engine::Engine e;
-  e.add_stream(stream_config(rate, latency));
-  sinks::MemorySink sink;
-  e.add_sink(sink);
-  engine::OscIngest ingest(any_port(), e);
-  const std::uint16_t port = ingest.port();
-  e.start();
-  ingest.start();
-  for (const auto& p : u.speech.phonemes) e.input(0).push_phoneme(p, 0);
+  OneStreamWithIngest run(rate, latency);
+  run.start();
+  for (const auto& p : u.speech.phonemes) run.e.input(0).push_phoneme(p, 0);
   std::size_t pos = 0;
   auto controls_applied = [&](std::uint64_t n) {
-    return net::test::eventually([&] { return stream_stats(e).controls_applied == n; });
+    return net::test::eventually([&] { return stream_stats(run.e).controls_applied == n; });
   };
-  push_until(e.input(0), audio, pos, audio.size() / 4);
-  const std::uint64_t k_override = frames_out(e);
-  REQUIRE(oscsend(port, {"/jali/control/ja", "if", "0", "0.9"}) == 0);
-  REQUIRE(oscsend(port, {"/jali/control/li", "if", "0", "0.2"}) == 0);
+  push_until(run.e.input(0), audio, pos, audio.size() / 4);
+  const std::uint64_t k_override = frames_out(run.e);
+  // The statistics line names live controls only once a stream had some.
+  const std::string line_before = engine::format_stats_line(stream_stats(run.e));
+  CHECK(line_before.find("controls") == std::string::npos);
+  CHECK(line_before.find("muted") == std::string::npos);
+  REQUIRE(oscsend(run.port, {"/jali/control/ja", "if", "0", "0.9"}) == 0);
+  REQUIRE(oscsend(run.port, {"/jali/control/li", "if", "0", "0.2"}) == 0);
   REQUIRE(controls_applied(2));
-  push_until(e.input(0), audio, pos, audio.size() / 2);
-  const std::uint64_t k_release = frames_out(e);
-  REQUIRE(oscsend(port, {"/jali/control/ja", "if", "0", "-1"}) == 0);
-  REQUIRE(oscsend(port, {"/jali/control/li", "if", "0", "-1"}) == 0);
+  push_until(run.e.input(0), audio, pos, audio.size() / 2);
+  const std::uint64_t k_release = frames_out(run.e);
+  REQUIRE(oscsend(run.port, {"/jali/control/ja", "if", "0", "-1"}) == 0);
+  REQUIRE(oscsend(run.port, {"/jali/control/li", "if", "0", "-1"}) == 0);
   REQUIRE(controls_applied(4));
-  push_until(e.input(0), audio, pos, 3 * audio.size() / 4);
-  const std::uint64_t k_mute = frames_out(e);
-  REQUIRE(oscsend(port, {"/jali/control/mute", "iT", "0"}) == 0);
+  push_until(run.e.input(0), audio, pos, 3 * audio.size() / 4);
+  const std::uint64_t k_mute = frames_out(run.e);
+  REQUIRE(oscsend(run.port, {"/jali/control/mute", "iT", "0"}) == 0);
   REQUIRE(controls_applied(5));
-  CHECK(stream_stats(e).muted);
-  push_until(e.input(0), audio, pos, audio.size());
-  e.input(0).end_of_input(rt::steady_now_ns());
-  REQUIRE(e.wait_finished(30s));
-  ingest.stop();
-  e.stop();
+  CHECK(stream_stats(run.e).muted);
+  run.finish(audio, pos);
 
-  const auto s = ingest.stats();
+  const auto s = run.ingest.stats();
   CHECK(s.controls == 5);
   CHECK(s.dropped == 0);
-  const auto st = stream_stats(e);
+  const auto st = stream_stats(run.e);
   CHECK(st.controls_rejected == 0);
-  const auto& frames = sink.frames(0);
+  const std::string line = engine::format_stats_line(st);
+  std::printf("\nstatistics line after 5 controls: %s\n", line.c_str());
+  CHECK(line.find("; controls 5 applied, 0 rejected, 0 dropped; muted") != std::string::npos);
+  const auto& frames = run.sink.frames(0);
   // Media time keeps advancing: the same frames as without controls, consecutive.
   REQUIRE(frames.size() == ref.size());
-  CHECK(sink.check(0).index_breaks == 0);
-  CHECK(sink.check(0).invalid_values == 0);
+  CHECK(run.sink.check(0).index_breaks == 0);
+  CHECK(run.sink.check(0).invalid_values == 0);
   REQUIRE(k_override > 0);
   REQUIRE(k_override < k_release);
   REQUIRE(k_release < k_mute);
@@ -287,73 +309,53 @@ TEST_CASE("an oscsend latency change neither re-emits nor skips frames", "[osc_i
   const int rate = u.clip.sample_rate;
   const auto& audio = u.clip.samples;
   const std::vector<Frame> ref = reference_frames(audio, rate, 0.1, u.speech.phonemes);
-  engine::Engine e;
-  e.add_stream(stream_config(rate, 0.1));
-  sinks::MemorySink sink;
-  e.add_sink(sink);
-  engine::OscIngest ingest(any_port(), e);
-  const std::uint16_t port = ingest.port();
-  e.start();
-  ingest.start();
-  for (const auto& p : u.speech.phonemes) e.input(0).push_phoneme(p, 0);
+  OneStreamWithIngest run(rate, 0.1);
+  run.start();
+  for (const auto& p : u.speech.phonemes) run.e.input(0).push_phoneme(p, 0);
   std::size_t pos = 0;
-  push_until(e.input(0), audio, pos, audio.size() / 3);
-  const std::uint64_t before = frames_out(e);
+  push_until(run.e.input(0), audio, pos, audio.size() / 3);
+  const std::uint64_t before = frames_out(run.e);
   CHECK(before == released_frames(pos, rate, 0.1));
   // Longer look-ahead: nothing more comes out until the audio reaches t_k + 0.4 s.
-  REQUIRE(oscsend(port, {"/jali/control/latency", "if", "0", "400"}) == 0);
-  REQUIRE(net::test::eventually([&] { return stream_stats(e).controls_applied == 1; }));
-  CHECK(stream_stats(e).latency_seconds == Approx(0.4));
-  CHECK(frames_out(e) == before);
-  push_until(e.input(0), audio, pos, 2 * audio.size() / 3);
-  const std::uint64_t held = frames_out(e);
+  REQUIRE(oscsend(run.port, {"/jali/control/latency", "if", "0", "400"}) == 0);
+  REQUIRE(net::test::eventually([&] { return stream_stats(run.e).controls_applied == 1; }));
+  CHECK(stream_stats(run.e).latency_seconds == Approx(0.4));
+  CHECK(frames_out(run.e) == before);
+  push_until(run.e.input(0), audio, pos, 2 * audio.size() / 3);
+  const std::uint64_t held = frames_out(run.e);
   CHECK(held == std::max(before, released_frames(pos, rate, static_cast<double>(0.4f))));
   // Zero look-ahead: every frame inside the audio so far comes out at once.
-  REQUIRE(oscsend(port, {"/jali/control/latency", "if", "0", "0"}) == 0);
-  REQUIRE(net::test::eventually([&] { return stream_stats(e).controls_applied == 2; }));
-  const std::uint64_t burst = frames_out(e);
+  REQUIRE(oscsend(run.port, {"/jali/control/latency", "if", "0", "0"}) == 0);
+  REQUIRE(net::test::eventually([&] { return stream_stats(run.e).controls_applied == 2; }));
+  const std::uint64_t burst = frames_out(run.e);
   CHECK(burst == released_frames(pos, rate, 0.0));
-  push_until(e.input(0), audio, pos, audio.size());
-  e.input(0).end_of_input(rt::steady_now_ns());
-  REQUIRE(e.wait_finished(30s));
-  ingest.stop();
-  e.stop();
+  run.finish(audio, pos);
   std::printf("\nlatency control (espeak_bilabial): %llu frames at L 100 ms, %llu after raising L to 400 ms and "
               "pushing %.3f s more audio, %llu right after L 0; %zu frames in all (reference %zu)\n",
               static_cast<unsigned long long>(before), static_cast<unsigned long long>(held),
               static_cast<double>(audio.size() / 3) / rate, static_cast<unsigned long long>(burst),
-              sink.frames(0).size(), ref.size());
-  CHECK(sink.frames(0).size() == ref.size());
-  CHECK(sink.check(0).index_breaks == 0);
-  CHECK(sink.check(0).invalid_values == 0);
+              run.sink.frames(0).size(), ref.size());
+  CHECK(run.sink.frames(0).size() == ref.size());
+  CHECK(run.sink.check(0).index_breaks == 0);
+  CHECK(run.sink.check(0).invalid_values == 0);
   // Frames released before the change are those of the reference run.
-  for (std::uint64_t k = 0; k < before; ++k) REQUIRE(sink.frames(0)[k].jaw == ref[k].jaw);
+  for (std::uint64_t k = 0; k < before; ++k) REQUIRE(run.sink.frames(0)[k].jaw == ref[k].jaw);
 }
 
 TEST_CASE("a wrong type tag and an unknown stream change nothing and move their counters", "[osc_ingest][oscsend]") {
   const int rate = 16000;
   const std::vector<float> silence(static_cast<std::size_t>(1.0 * rate), 0.0f);
   const std::vector<Frame> ref = reference_frames(silence, rate, 0.1, {});
-  engine::Engine e;
-  e.add_stream(stream_config(rate, 0.1));
-  sinks::MemorySink sink;
-  e.add_sink(sink);
-  engine::OscIngest ingest(any_port(), e);
-  const std::uint16_t port = ingest.port();
-  e.start();
-  ingest.start();
-  REQUIRE(oscsend(port, {"/jali/control/ja", "is", "0", "high"}) == 0);         // wrong type tag
-  REQUIRE(oscsend(port, {"/jali/control/ja", "if", "7", "0.9"}) == 0);          // no stream 7
-  REQUIRE(oscsend(port, {"/jali/phoneme", "isff", "3", "M", "0", "0.1"}) == 0);  // no stream 3
-  REQUIRE(net::test::eventually([&] { return ingest.stats().packets == 3; }));
-  REQUIRE(net::test::eventually([&] { return ingest.stats().unknown_stream == 2; }));
+  OneStreamWithIngest run(rate, 0.1);
+  run.start();
+  REQUIRE(oscsend(run.port, {"/jali/control/ja", "is", "0", "high"}) == 0);         // wrong type tag
+  REQUIRE(oscsend(run.port, {"/jali/control/ja", "if", "7", "0.9"}) == 0);          // no stream 7
+  REQUIRE(oscsend(run.port, {"/jali/phoneme", "isff", "3", "M", "0", "0.1"}) == 0);  // no stream 3
+  REQUIRE(net::test::eventually([&] { return run.ingest.stats().packets == 3; }));
+  REQUIRE(net::test::eventually([&] { return run.ingest.stats().unknown_stream == 2; }));
   std::size_t pos = 0;
-  push_until(e.input(0), silence, pos, silence.size());
-  e.input(0).end_of_input(rt::steady_now_ns());
-  REQUIRE(e.wait_finished(30s));
-  ingest.stop();
-  e.stop();
-  const auto s = ingest.stats();
+  run.finish(silence, pos);
+  const auto s = run.ingest.stats();
   std::printf("\nbad packets: %llu packets, %llu bad arguments, %llu unknown stream, %llu phonemes, %llu controls\n",
               static_cast<unsigned long long>(s.packets), static_cast<unsigned long long>(s.bad_arguments),
               static_cast<unsigned long long>(s.unknown_stream), static_cast<unsigned long long>(s.phonemes),
@@ -362,10 +364,10 @@ TEST_CASE("a wrong type tag and an unknown stream change nothing and move their 
   CHECK(s.unknown_stream == 2);
   CHECK(s.phonemes == 0);
   CHECK(s.controls == 0);
-  const auto st = stream_stats(e);
+  const auto st = stream_stats(run.e);
   CHECK(st.controls_queued == 0);
   CHECK(st.phonemes_queued == 0);
-  CHECK(max_abs_diff(sink.frames(0), ref) == 0.0);
+  CHECK(max_abs_diff(run.sink.frames(0), ref) == 0.0);
 }
 
 TEST_CASE("OSC ingest bound to 127.0.0.1 does not receive a packet sent to another local address", "[osc_ingest]") {
@@ -387,33 +389,29 @@ TEST_CASE("OSC ingest bound to 127.0.0.1 does not receive a packet sent to anoth
     return;
   }
   const std::string host = other.substr(0, other.rfind(':'));
-  engine::Engine e;
-  e.add_stream(stream_config(16000, 0.1));
-  engine::OscIngest ingest(any_port(), e);
-  const std::uint16_t port = ingest.port();
-  e.start();
-  ingest.start();
+  OneStreamWithIngest run(16000, 0.1);
+  run.start();
   std::array<std::byte, 64> buf{};
   net::OscWriter w(buf);
   w.begin_message("/jali/control/ja", "if"), w.add_int32(0), w.add_float32(0.5f), w.end_message();
   net::UdpSocket sock = net::UdpSocket::for_sending(AF_INET);
-  sock.send_to(w.packet(), net::parse_endpoint(host + ":" + std::to_string(port)));
+  sock.send_to(w.packet(), net::parse_endpoint(host + ":" + std::to_string(run.port)));
   std::this_thread::sleep_for(300ms);
-  std::printf("\npacket to %s:%u: %llu packets received by the loopback listener\n", host.c_str(), port,
-              static_cast<unsigned long long>(ingest.stats().packets));
-  CHECK(ingest.stats().packets == 0);
-  CHECK(stream_stats(e).controls_queued == 0);
+  std::printf("\npacket to %s:%u: %llu packets received by the loopback listener\n", host.c_str(), run.port,
+              static_cast<unsigned long long>(run.ingest.stats().packets));
+  CHECK(run.ingest.stats().packets == 0);
+  CHECK(stream_stats(run.e).controls_queued == 0);
   // The same packet to the listening address arrives (the one above was not lost by chance).
-  sock.send_to(w.packet(), net::parse_endpoint("127.0.0.1:" + std::to_string(port)));
-  REQUIRE(net::test::eventually([&] { return stream_stats(e).controls_applied == 1; }));
-  CHECK(ingest.stats().controls == 1);
-  ingest.stop();
-  e.stop();
+  sock.send_to(w.packet(), net::parse_endpoint("127.0.0.1:" + std::to_string(run.port)));
+  REQUIRE(net::test::eventually([&] { return stream_stats(run.e).controls_applied == 1; }));
+  CHECK(run.ingest.stats().controls == 1);
+  run.ingest.stop();
+  run.e.stop();
 }
 
 TEST_CASE("OSC ingest refuses an address it cannot parse or bind, naming it", "[osc_ingest]") {
-  engine::Engine e;
-  e.add_stream(stream_config(16000, 0.1));
+  OneStream run(16000, 0.1);
+  engine::Engine& e = run.e;
   engine::OscIngestConfig bad;
   bad.listen = "127.0.0.1:70000";
   CHECK_THROWS_AS(engine::OscIngest(bad, e), InputError);
@@ -457,47 +455,42 @@ TEST_CASE("live control setters refuse values out of range and change nothing", 
   const int rate = 16000;
   const std::vector<float> silence(static_cast<std::size_t>(0.5 * rate), 0.0f);
   const std::vector<Frame> ref = reference_frames(silence, rate, 0.1, {});
-  engine::Engine e;
-  e.add_stream(stream_config(rate, 0.1));
-  sinks::MemorySink sink;
-  e.add_sink(sink);
-  e.start();
-  REQUIRE(e.input(0).push_control(engine::StreamControl::jaw(1.5f)));
-  REQUIRE(e.input(0).push_control(engine::StreamControl::latency(-1.0)));
-  REQUIRE(net::test::eventually([&] { return stream_stats(e).controls_rejected == 2; }));
+  OneStream run(rate, 0.1);
+  run.e.start();
+  REQUIRE(run.e.input(0).push_control(engine::StreamControl::jaw(1.5f)));
+  REQUIRE(run.e.input(0).push_control(engine::StreamControl::latency(-1.0)));
+  REQUIRE(net::test::eventually([&] { return stream_stats(run.e).controls_rejected == 2; }));
   std::size_t pos = 0;
-  push_until(e.input(0), silence, pos, silence.size());
-  e.input(0).end_of_input(rt::steady_now_ns());
-  REQUIRE(e.wait_finished(30s));
-  e.stop();
-  CHECK(stream_stats(e).controls_applied == 0);
-  CHECK(stream_stats(e).controls_queued == 2);
-  CHECK(stream_stats(e).latency_seconds == Approx(0.1));
-  CHECK(max_abs_diff(sink.frames(0), ref) == 0.0);
+  run.finish_input(silence, pos);
+  run.e.stop();
+  CHECK(stream_stats(run.e).controls_applied == 0);
+  CHECK(stream_stats(run.e).controls_queued == 2);
+  CHECK(stream_stats(run.e).latency_seconds == Approx(0.1));
+  const std::string line = engine::format_stats_line(stream_stats(run.e));
+  CHECK(line.find("; controls 0 applied, 2 rejected, 0 dropped") != std::string::npos);
+  CHECK(line.find("muted") == std::string::npos);
+  CHECK(max_abs_diff(run.sink.frames(0), ref) == 0.0);
 }
 
 TEST_CASE("OSC ingest listens on IPv6 loopback when told to", "[osc_ingest]") {
-  engine::Engine e;
-  e.add_stream(stream_config(16000, 0.1));
   engine::OscIngestConfig c;
   c.listen = "[::1]:0";
-  std::unique_ptr<engine::OscIngest> ingest;
+  std::unique_ptr<OneStreamWithIngest> run;
   try {
-    ingest = std::make_unique<engine::OscIngest>(c, e);
+    run = std::make_unique<OneStreamWithIngest>(16000, 0.1, c);
   } catch (const InputError& err) {
     WARN("no IPv6 loopback here (" << err.what() << "): test skipped");
     return;
   }
-  CHECK(ingest->description() == "OSC ingest on [::1]:" + std::to_string(ingest->port()));
-  e.start();
-  ingest->start();
+  CHECK(run->ingest.description() == "OSC ingest on [::1]:" + std::to_string(run->port));
+  run->start();
   std::array<std::byte, 64> buf{};
   net::OscWriter w(buf);
   w.begin_message("/jali/control/mute", "iT"), w.add_int32(0), w.end_message();
   net::UdpSocket sock = net::UdpSocket::for_sending(AF_INET6);
-  sock.send_to(w.packet(), net::parse_endpoint("[::1]:" + std::to_string(ingest->port())));
-  REQUIRE(net::test::eventually([&] { return stream_stats(e).muted; }));
-  CHECK(ingest->stats().controls == 1);
-  ingest->stop();
-  e.stop();
+  sock.send_to(w.packet(), net::parse_endpoint("[::1]:" + std::to_string(run->port)));
+  REQUIRE(net::test::eventually([&] { return stream_stats(run->e).muted; }));
+  CHECK(run->ingest.stats().controls == 1);
+  run->ingest.stop();
+  run->e.stop();
 }
