@@ -147,7 +147,7 @@ int run_live(int argc, char** argv) {
   jali::cli::SinkOptions sink_options;
   jali::cli::add_sink_options(app, sink_options, "show a live JA/LI and viseme meter on stderr");
   app.add_option("--latency", latency_option,
-                 "look-ahead L in ms (default: 500 with the recognizer, whose events come ~130 ms after each "
+                 "look-ahead L in ms (default: 275 with the recognizer, whose events come ~130 ms after each "
                  "phoneme's end; 40 otherwise)")
       ->check(CLI::Range(0.0, 10000.0));
   app.add_option("--deadline", deadline_ms, "processing deadline D in ms")->check(CLI::Range(0.001, 10000.0));
@@ -164,11 +164,12 @@ int run_live(int argc, char** argv) {
     return app.exit(e);
   }
 
-  // The recognizer makes a phoneme known ~130 ms (p50) after its end, and the pipeline renders a
-  // frame once the phoneme after next is known: with a short look-ahead almost every frame
-  // would be computed before its phoneme arrived and stay neutral (docs/recognition.md has the
-  // sweep: 16 % frame agreement at 40 ms, 40 % at 500 ms, 47 % at 700 ms on the dev corpus).
-  const double latency_ms = latency_option.value_or(phonemes_from == "recognizer" ? 500.0 : 40.0);
+  // The recognizer makes a phoneme known ~130 ms (p50, p99 ~240 ms) after its end: with a short
+  // look-ahead most frames are out before their phoneme arrives and stay neutral or provisional.
+  // 275 ms is the shortest with the best frame agreement on the dev corpus (docs/recognition.md,
+  // `tools_tests "[.sweep]"`, with the streaming preview: 16 % at 40 ms, 38 % at 200 ms, 46.9 % at
+  // 275 ms, 45.6 % from 500 ms on).
+  const double latency_ms = latency_option.value_or(phonemes_from == "recognizer" ? 275.0 : 40.0);
   const jali::audio::AudioBackend backend = jali::audio::parse_backend(backend_name);
   jali::audio::CaptureConfig capture;
   capture.device = device;

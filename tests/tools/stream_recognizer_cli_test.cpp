@@ -209,7 +209,7 @@ TEST_CASE("jali stream without --phonemes: frame agreement against the look-ahea
   const auto dir = jali::test::temp_dir("stream-recognizer-sweep");
   std::printf("\nframe agreement with the TextGrid (strongest viseme, 21 + rest), whole dev corpus\n");
   std::printf("%8s %10s %10s\n", "latency", "recognized", "textgrid");
-  for (int latency : {40, 150, 300, 500, 700, 1000}) {
+  for (int latency : {40, 100, 150, 200, 225, 250, 275, 300, 350, 400, 500, 700, 1000}) {
     double n = 0, rec = 0, tg = 0;
     for (const char* name : kCorpus) {
       const std::string base = jali::test::corpus(name);
