@@ -162,8 +162,7 @@ std::vector<TextSpan> split_words(std::string_view text) {
   return spans;
 }
 
-PlannedWord translate_word(EspeakSession& session, std::string_view word, std::size_t offset) {
-  session.mark_translated();
+PlannedWord translate_word(EspeakSession&, std::string_view word, std::size_t offset) {
   PlannedWord w;
   w.text = std::string(word);
   w.offset = offset;

@@ -12,18 +12,17 @@ std::mutex& espeak_mutex() {
 }
 // Guarded by espeak_mutex(). 0 = not yet initialized.
 int g_sample_rate = 0;
-bool g_translated = false;  // espeak_TextToPhonemes used since the last initialization
+std::string g_voice;              // the voice selected and not since disturbed; empty = unknown
+int g_queued_voice_changes = 0;   // espeak_SetVoiceByName calls since the last synthesis
 
-int initialize() {
-  // espeakINITIALIZE_DONT_EXIT: without it espeak-ng calls exit() when its data is missing.
-  return espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr,
-                           espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_DONT_EXIT);
-}
+int ignore_audio(short*, int, espeak_EVENT*) { return 0; }
 }  // namespace
 
 EspeakSession::EspeakSession() : lock_(espeak_mutex()) {
   if (g_sample_rate > 0) return;
-  const int rate = initialize();
+  // espeakINITIALIZE_DONT_EXIT: without it espeak-ng calls exit() when its data is missing.
+  const int rate = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr,
+                                     espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_DONT_EXIT);
   if (rate <= 0)
     throw EspeakError("espeak-ng: initialization failed (is the espeak-ng-data package installed?)");
   g_sample_rate = rate;
@@ -32,22 +31,31 @@ EspeakSession::EspeakSession() : lock_(espeak_mutex()) {
 EspeakSession::~EspeakSession() = default;
 
 void EspeakSession::set_voice(const std::string& voice) {
+  if (!g_voice.empty() && voice == g_voice) return;
+  if (g_queued_voice_changes >= kMaxQueuedVoiceChanges) drain_command_queue();
+  g_voice.clear();  // a refused name may leave espeak-ng's voice half changed
+  ++g_queued_voice_changes;
   if (espeak_SetVoiceByName(voice.c_str()) != EE_OK)
     throw EspeakError("espeak-ng: unknown voice '" + voice + "' (list them with: espeak-ng --voices)");
+  g_voice = voice;
+}
+
+void EspeakSession::synthesis_done() noexcept {
+  g_queued_voice_changes = 0;
+  g_voice.clear();
+}
+
+void EspeakSession::drain_command_queue() {
+  // Empty text: espeak-ng applies the queued voice changes and plays a pause. Silence moves none
+  // of the wave generator's running state (pitch flutter phase, gain, cycle count), so later
+  // audio is unchanged (measured: identical samples with 0, 1 or 5 drains before; docs/tts.md).
+  espeak_SetSynthCallback(ignore_audio);
+  espeak_Synth("", 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8, nullptr, nullptr);
+  espeak_SetSynthCallback(nullptr);
+  g_queued_voice_changes = 0;
+  // The voice it leaves selected is the last one set; g_voice is unchanged.
 }
 
 int EspeakSession::sample_rate() const noexcept { return g_sample_rate; }
-
-void EspeakSession::mark_translated() noexcept { g_translated = true; }
-
-void EspeakSession::fresh_for_synthesis() {
-  if (!g_translated) return;
-  espeak_Terminate();
-  g_sample_rate = 0;
-  const int rate = initialize();
-  if (rate <= 0) throw EspeakError("espeak-ng: re-initialization failed");
-  g_sample_rate = rate;
-  g_translated = false;
-}
 
 }  // namespace jali

@@ -7,7 +7,9 @@
 //
 // Thread: any non-real-time thread. Constructing a session blocks until no other session
 // exists. The first session initializes espeak-ng (AUDIO_OUTPUT_SYNCHRONOUS, phoneme events
-// on); that can throw EspeakError (no data files, bad voice).
+// on) once for the life of the process; that can throw EspeakError (no data files, bad voice).
+// espeak-ng is never terminated: in 1.51 a second espeak_Terminate of a process always hangs
+// (docs/tts.md, "espeak-ng 1.51 in one long-lived process").
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -29,19 +31,27 @@ class EspeakSession {
 
   // Selects a voice by espeak-ng name ("en-us", "en", "en-gb-x-rp"). Throws EspeakError for an
   // unknown voice, naming it.
+  //
+  // Every espeak_SetVoiceByName puts a voice-change command into espeak-ng's 170-entry wave
+  // generator queue, and only a synthesis takes commands out of it; espeak_TextToPhonemes never
+  // does. Left to pile up (one per G2P call), they make a later synthesis drop its first
+  // phoneme and word events (from ~24 queued) and wrap the queue at 170. So the voice is
+  // selected only when it is not already the selected one, and after kMaxQueuedVoiceChanges
+  // changes without a synthesis the queue is emptied by synthesizing empty text (silence only:
+  // the next synthesis is sample for sample what it would have been).
   void set_voice(const std::string& voice);
+
+  // The synthesizer calls this after each espeak_Synth: the queue is empty again, and the
+  // selected voice is no longer known (text can switch voices), so the next set_voice selects.
+  void synthesis_done() noexcept;
 
   // The output sample rate of espeak-ng's synthesizer (22050 Hz for its voices).
   int sample_rate() const noexcept;
 
-  // espeak-ng 1.51 loses the first phoneme events of a synthesis after many
-  // espeak_TextToPhonemes calls (seen: after ~80, the "b" and "0" of "Bob" had no events; the
-  // audio was unchanged). G2P marks the library as used for translation; the synthesizer calls
-  // fresh_for_synthesis() first, which re-initializes espeak-ng (~ms) if that happened.
-  void mark_translated() noexcept;
-  void fresh_for_synthesis();  // throws EspeakError; the voice must be set again afterwards
+  static constexpr int kMaxQueuedVoiceChanges = 8;
 
  private:
+  void drain_command_queue();
   std::unique_lock<std::mutex> lock_;
 };
 

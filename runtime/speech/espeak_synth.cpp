@@ -118,7 +118,6 @@ SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options)
 
   SynthesizedSpeech out;
   EspeakSession session;
-  session.fresh_for_synthesis();
   session.set_voice(options.voice);
   out.sample_rate = session.sample_rate();
   out.speech.notation = "espeak";
@@ -147,9 +146,10 @@ SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options)
   espeak_SetPhonemeTrace(espeakPHONEMES_SHOW | (0x200C << 8), trace);
   const espeak_ERROR err =
       espeak_Synth(z.c_str(), z.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8, nullptr, nullptr);
+  session.synthesis_done();
   // No espeak_Synchronize(): in AUDIO_OUTPUT_SYNCHRONOUS mode espeak_Synth returns once the
-  // whole text is synthesized, and Synchronize polls the asynchronous command fifo, which
-  // after the re-initialization above was once seen to report "busy" forever (a hang).
+  // whole text is synthesized, and Synchronize polls the asynchronous command fifo (1.51 reports
+  // it busy forever once espeak-ng has been terminated and initialized again: a hang).
   espeak_SetPhonemeTrace(0, nullptr);
   espeak_SetSynthCallback(nullptr);
   g_collected = nullptr;
