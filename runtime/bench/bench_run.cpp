@@ -72,6 +72,8 @@ void validate(const BenchSettings& s) {
   if (!(s.fps >= 1.0 && s.fps <= 1000.0)) throw InputError("--fps must be in 1..1000");
   if (s.rate < 8000 || s.rate > 192000) throw InputError("--rate must be in 8000..192000 Hz");
   if (s.block < 1) throw InputError("--block must be >= 1");
+  if (!(s.feeder_tick_ms >= 0.0 && s.feeder_tick_ms <= 100.0)) throw InputError("--feeder-tick must be in 0..100 ms");
+  if (s.realtime_priority < 0 || s.realtime_priority > 99) throw InputError("--rt-priority must be in 0..99");
 }
 
 BenchMaterial load(const BenchSettings& s) {
@@ -155,6 +157,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   const double rss_before = resident_mb();
   engine::EngineConfig ec;
   ec.workers = s.workers;
+  ec.realtime_priority = s.realtime_priority;
   engine::Engine engine(ec);
   std::vector<engine::ReplayStream> replay;
   for (int i = 0; i < s.streams; ++i) {
@@ -163,13 +166,20 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
     sc.deadline_seconds = s.deadline_ms / 1000.0;
     sc.min_block_frames = std::min<std::size_t>(s.block, 32);
     const auto id = engine.add_stream(sc);
-    replay.push_back({&engine.input(id), m.clip.samples, m.speech.phonemes, s.aligner_lag_ms / 1000.0});
+    engine::ReplayStream rs;
+    rs.input = &engine.input(id);
+    rs.samples = m.clip.samples;
+    rs.phonemes = m.speech.phonemes;
+    rs.aligner_lag_seconds = s.aligner_lag_ms / 1000.0;
+    replay.push_back(rs);
   }
   r.memory_per_stream_kb = std::max(0.0, resident_mb() - rss_before) * 1024.0 / s.streams;
   engine.add_sink(*sink);
   engine::ReplayConfig rc;
   rc.realtime = s.realtime;
   rc.block_frames = s.block;
+  rc.tick_seconds = s.feeder_tick_ms / 1000.0;
+  rc.realtime_priority = s.realtime_priority > 0 && s.realtime ? std::min(99, s.realtime_priority + 1) : 0;
   // --max measures throughput: let the feeder run up to a quarter second ahead of each
   // stream's worker, so one doorbell hands over ~47 blocks instead of ~4 and the figure is the
   // pipeline's cost, not a thread ping-pong per 20 ms (the 1 s ring holds it).
@@ -179,7 +189,9 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   const double cpu0 = cpu_seconds_now();
   const auto t0 = std::chrono::steady_clock::now();
   engine.start();
+  r.scheduling = engine.scheduling();
   feeder.start();
+  if (rc.realtime_priority > 0) r.scheduling += ", " + feeder.scheduling() + " (replay feeder)";
   // Real time: the audio's length plus slack; --max: generous, a stuck run still ends.
   const auto budget = std::chrono::milliseconds(static_cast<long>(1000.0 * (s.realtime ? s.seconds + 30.0 : 600.0 + s.seconds * s.streams)));
   const bool finished = engine.wait_finished(budget);

@@ -24,6 +24,10 @@ struct BenchSettings {
   double deadline_ms = 2.0;   // D
   double aligner_lag_ms = 0.0;
   std::size_t block = 256;    // samples per replayed audio block
+  // Real time: the simulated devices are served on this tick (ReplayConfig::tick_seconds).
+  double feeder_tick_ms = 0.5;
+  // SCHED_FIFO priority of the engine's workers (sinks one below); 0 = normal scheduling.
+  int realtime_priority = 50;
   std::string audio;          // empty: the bundled corpus utterance
   std::string phonemes;
 };
@@ -57,6 +61,7 @@ struct BenchResult {
   double cpu_realtime_factor = 0.0;
   double peak_rss_mb = 0.0;
   double memory_per_stream_kb = 0.0;
+  std::string scheduling;           // Engine::scheduling(): what the priority request got
 };
 
 // The per-frame compute probe: one VoicePipeline on this thread, fed exactly up to each frame's

@@ -53,6 +53,9 @@ bool BoundedQueue<T>::try_push(const T& item) noexcept {
 
 template <typename T>
 bool BoundedQueue<T>::try_pop(T& out) noexcept {
+  // The reservation precedes every enqueue, so an empty count means nothing to take: skip the
+  // queue's scan of its producers, which is most of the cost of a pop that finds nothing.
+  if (size_.load(std::memory_order_acquire) == 0) return false;
   if (!impl_->q.try_dequeue(out)) return false;
   size_.fetch_sub(1, std::memory_order_acq_rel);
   return true;

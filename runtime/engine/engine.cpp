@@ -11,12 +11,13 @@ namespace jali::engine {
 
 struct Engine::Impl {
   EngineConfig config;
-  std::vector<std::unique_ptr<Wakeup>> wakeups;  // one per worker
+  std::vector<std::unique_ptr<ReadyStreams>> inboxes;  // one per worker
   std::vector<sinks::FrameSink*> sinks;
   std::vector<std::unique_ptr<sinks::SinkRunner>> runners;
   std::vector<std::unique_ptr<Worker>> workers;
   Wakeup finished_signal;
   std::size_t finished_seen = 0;  // control thread: finished_signal rings absorbed so far
+  std::string scheduling = "normal";
   bool started = false;
   bool stopped = false;
 };
@@ -24,7 +25,7 @@ struct Engine::Impl {
 Engine::Engine(EngineConfig config) : impl_(std::make_unique<Impl>()) {
   if (config.workers < 1) throw std::invalid_argument("engine: workers must be >= 1");
   impl_->config = config;
-  for (int i = 0; i < config.workers; ++i) impl_->wakeups.push_back(std::make_unique<Wakeup>());
+  for (int i = 0; i < config.workers; ++i) impl_->inboxes.push_back(std::make_unique<ReadyStreams>());
 }
 
 Engine::~Engine() { stop(); }
@@ -40,7 +41,7 @@ StreamId Engine::add_stream(const StreamConfig& config) {
   const int worker = config.worker >= 0 ? config.worker : static_cast<int>(id % impl_->config.workers);
   if (worker >= impl_->config.workers)
     throw std::invalid_argument("engine: stream worker " + std::to_string(worker) + " out of range");
-  streams_.push_back(std::make_unique<EngineStream>(id, config, worker, *impl_->wakeups[worker]));
+  streams_.push_back(std::make_unique<EngineStream>(id, config, worker, *impl_->inboxes[static_cast<std::size_t>(worker)]));
   return id;
 }
 
@@ -69,13 +70,34 @@ void Engine::start() {
       if (s->worker == i) mine.push_back(s.get());
     impl_->workers.push_back(std::make_unique<Worker>(i, std::move(mine), runners,
                                                       impl_->config.audio_chunk_frames,
-                                                      *impl_->wakeups[static_cast<std::size_t>(i)],
+                                                      *impl_->inboxes[static_cast<std::size_t>(i)],
                                                       impl_->finished_signal));
   }
   impl_->started = true;
   for (auto& r : impl_->runners) r->start();
   for (auto& worker : impl_->workers) worker->start();
+  apply_priority();
 }
+
+void Engine::apply_priority() {
+  const int p = impl_->config.realtime_priority;
+  if (p == 0) return;
+  std::string refused;
+  for (auto& worker : impl_->workers)
+    if (refused.empty()) refused = worker->set_fifo_priority(p);
+  const int sink_priority = std::max(1, p - 1);
+  for (auto& r : impl_->runners)
+    if (refused.empty()) refused = r->set_fifo_priority(sink_priority);
+  if (!refused.empty()) {
+    // All or nothing: a worker at FIFO next to a sink at normal priority could starve the sink.
+    for (auto& worker : impl_->workers) worker->set_fifo_priority(0);
+    impl_->scheduling = "normal (" + refused + ")";
+    return;
+  }
+  impl_->scheduling = "SCHED_FIFO " + std::to_string(p) + " (workers), " + std::to_string(sink_priority) + " (sinks)";
+}
+
+const std::string& Engine::scheduling() const noexcept { return impl_->scheduling; }
 
 StreamInput& Engine::input(StreamId id) {
   if (id >= streams_.size()) throw std::out_of_range("engine: no stream " + std::to_string(id));
@@ -153,6 +175,12 @@ EngineStats Engine::stats() const {
     t.latency_p99_ns = std::min(c.latency.quantile_ns(0.99), t.latency_max_ns);
     out.streams.push_back(t);
   }
+  return out;
+}
+
+std::vector<rt::MissWindow> Engine::miss_windows() const {
+  std::vector<rt::MissWindow> out;
+  for (const auto& w : impl_->workers) out.insert(out.end(), w->misses().begin(), w->misses().end());
   return out;
 }
 

@@ -19,6 +19,7 @@
 #include "runtime/engine/stream_config.h"
 #include "runtime/engine/stream_input.h"
 #include "runtime/engine/stream_stats.h"
+#include "runtime/rt/platform_stall_probe.h"
 #include "runtime/sinks/frame_sink.h"
 
 namespace jali::engine {
@@ -59,12 +60,20 @@ class Engine {
 
   // Any thread, any time.
   EngineStats stats() const;
+  // After start(): how the engine's threads are scheduled, e.g. "SCHED_FIFO 70 (workers), 69
+  // (sinks)", "normal", or "normal (SCHED_FIFO 70: Operation not permitted)".
+  const std::string& scheduling() const noexcept;
+  // After stop(): the deadline misses the workers kept (Worker::kMissLog each), as windows
+  // from audio arrival to emission.
+  std::vector<rt::MissWindow> miss_windows() const;
   // After stop(): one message per sink that failed (e.g. its file could not be written).
   std::vector<std::string> sink_errors() const;
   // Frames dropped by each sink's queues (index = add_sink order).
   std::vector<std::uint64_t> sink_dropped_frames() const;
 
  private:
+  void apply_priority();
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::vector<std::unique_ptr<EngineStream>> streams_;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "runtime/rt/realtime_scope.h"
+#include "runtime/rt/thread_priority.h"
 #include "runtime/rt/wall_clock.h"
 
 namespace jali::engine {
@@ -13,6 +14,8 @@ namespace jali::engine {
 ReplayFeeder::ReplayFeeder(std::vector<ReplayStream> streams, ReplayConfig config) : config_(config) {
   if (config.block_frames == 0) throw std::invalid_argument("replay: block_frames must be > 0");
   if (!(config.max_ahead_seconds > 0.0)) throw std::invalid_argument("replay: max_ahead_seconds must be > 0");
+  if (!(config.tick_seconds >= 0.0 && config.tick_seconds < 1.0))
+    throw std::invalid_argument("replay: tick_seconds must be in [0, 1)");
   const std::size_t n = streams.size();
   for (std::size_t i = 0; i < n; ++i) {
     const ReplayStream& s = streams[i];
@@ -47,6 +50,10 @@ ReplayFeeder::~ReplayFeeder() { stop(); }
 void ReplayFeeder::start() {
   if (thread_.joinable()) throw std::logic_error("replay: already started");
   thread_ = std::thread([this] { run(); });
+  if (config_.realtime_priority > 0) {
+    const std::string refused = rt::set_fifo_priority(thread_, config_.realtime_priority);
+    scheduling_ = refused.empty() ? "SCHED_FIFO " + std::to_string(config_.realtime_priority) : "normal (" + refused + ")";
+  }
 }
 
 void ReplayFeeder::join() noexcept {
@@ -85,44 +92,17 @@ bool ReplayFeeder::push_block(Cursor& c, std::int64_t now_ns) noexcept {
   return true;
 }
 
+std::int64_t ReplayFeeder::next_due(const Cursor& c, std::int64_t start_ns) const noexcept {
+  const double rate = c.stream.input->sample_rate();
+  const std::size_t end = std::min(c.next_sample + config_.block_frames, c.stream.samples.size());
+  return start_ns + c.offset_ns + static_cast<std::int64_t>(1e9 * static_cast<double>(end) / rate);
+}
+
 void ReplayFeeder::run() noexcept {
-  const std::int64_t start = rt::steady_now_ns();
-  std::size_t open = cursors_.size();
-  while (open > 0 && !abort_.load(std::memory_order_acquire)) {
-    if (config_.realtime) {
-      // The earliest due block among the open streams.
-      std::int64_t due = INT64_MAX;
-      for (const Cursor& c : cursors_) {
-        if (c.ended) continue;
-        const double rate = c.stream.input->sample_rate();
-        const std::size_t end = std::min(c.next_sample + config_.block_frames, c.stream.samples.size());
-        due = std::min(due, start + c.offset_ns + static_cast<std::int64_t>(1e9 * static_cast<double>(end) / rate));
-      }
-      const std::int64_t now = rt::steady_now_ns();
-      if (due > now) std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
-      const std::int64_t t = rt::steady_now_ns();
-      for (Cursor& c : cursors_) {
-        if (c.ended) continue;
-        const double rate = c.stream.input->sample_rate();
-        const std::size_t end = std::min(c.next_sample + config_.block_frames, c.stream.samples.size());
-        const std::int64_t d = start + c.offset_ns + static_cast<std::int64_t>(1e9 * static_cast<double>(end) / rate);
-        if (d <= t && !push_block(c, t)) --open;
-      }
-    } else {
-      bool progressed = false;
-      for (Cursor& c : cursors_) {
-        if (c.ended) continue;
-        const auto limit = static_cast<std::uint64_t>(config_.max_ahead_seconds * c.stream.input->sample_rate());
-        if (c.stream.input->in_flight_frames() + config_.block_frames > std::max<std::uint64_t>(limit, config_.block_frames))
-          continue;
-        progressed = true;
-        if (!push_block(c, rt::steady_now_ns())) --open;
-      }
-      // Every open stream is far enough ahead: sleep until a worker consumes something. The
-      // timeout only guards against a consumption that happened between the check and here.
-      if (!progressed && open > 0) consumed_.wait_for(std::chrono::milliseconds(5));
-    }
-  }
+  if (config_.realtime)
+    run_realtime();
+  else
+    run_as_fast_as_possible();
   if (abort_.load(std::memory_order_acquire))
     for (Cursor& c : cursors_)
       if (!c.ended) {
@@ -130,6 +110,49 @@ void ReplayFeeder::run() noexcept {
         c.ended = true;
       }
   done_.store(true, std::memory_order_release);
+}
+
+void ReplayFeeder::run_realtime() noexcept {
+  const std::int64_t start = rt::steady_now_ns();
+  const auto tick = static_cast<std::int64_t>(config_.tick_seconds * 1e9);
+  for (Cursor& c : cursors_) c.due_ns = next_due(c, start);
+  std::size_t open = cursors_.size();
+  std::int64_t last_wake = start;
+  while (open > 0 && !abort_.load(std::memory_order_acquire)) {
+    std::int64_t due = INT64_MAX;  // the earliest due block among the open streams
+    for (const Cursor& c : cursors_)
+      if (!c.ended) due = std::min(due, c.due_ns);
+    due = std::max(due, last_wake + tick);
+    const std::int64_t now = rt::steady_now_ns();
+    if (due > now) std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
+    const std::int64_t t = rt::steady_now_ns();
+    last_wake = t;
+    for (Cursor& c : cursors_) {
+      if (c.ended || c.due_ns > t) continue;
+      if (!push_block(c, t))
+        --open;
+      else
+        c.due_ns = next_due(c, start);
+    }
+  }
+}
+
+void ReplayFeeder::run_as_fast_as_possible() noexcept {
+  std::size_t open = cursors_.size();
+  while (open > 0 && !abort_.load(std::memory_order_acquire)) {
+    bool progressed = false;
+    for (Cursor& c : cursors_) {
+      if (c.ended) continue;
+      const auto limit = static_cast<std::uint64_t>(config_.max_ahead_seconds * c.stream.input->sample_rate());
+      if (c.stream.input->in_flight_frames() + config_.block_frames > std::max<std::uint64_t>(limit, config_.block_frames))
+        continue;
+      progressed = true;
+      if (!push_block(c, rt::steady_now_ns())) --open;
+    }
+    // Every open stream is far enough ahead: sleep until a worker consumes something. The
+    // timeout only guards against a consumption that happened between the check and here.
+    if (!progressed && open > 0) consumed_.wait_for(std::chrono::milliseconds(5));
+  }
 }
 
 }  // namespace jali::engine

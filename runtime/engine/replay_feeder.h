@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -47,6 +48,15 @@ struct ReplayConfig {
   std::size_t block_frames = 256;    // samples per pushed block (a typical device period)
   double max_ahead_seconds = 0.02;   // as fast as possible: unconsumed audio per stream at most
   bool stagger = true;               // realtime: spread the streams' block instants
+  // realtime: the feeder wakes at most once per tick and pushes every block due by then (each
+  // stamped with its push time, so lateness shows as latency, never hides). 0: one wake per
+  // block instant, as independent devices would; hundreds of simulated devices then cost the
+  // feeder a system call per block, which a tick of a fraction of a period avoids.
+  double tick_seconds = 0.0;
+  // SCHED_FIFO priority of the feeder thread (0: normal). It plays the devices' audio threads,
+  // which run above the engine's workers (a device callback is never held up by processing):
+  // give it a priority above EngineConfig::realtime_priority. Refused: see scheduling().
+  int realtime_priority = 0;
 };
 
 class ReplayFeeder {
@@ -64,6 +74,8 @@ class ReplayFeeder {
   // Abandons the replay: stops feeding, ends every input, joins. Idempotent.
   void stop() noexcept;
   bool done() const noexcept { return done_.load(std::memory_order_acquire); }
+  // After start(): "normal", "SCHED_FIFO N" or "normal (why the priority was refused)".
+  const std::string& scheduling() const noexcept { return scheduling_; }
 
  private:
   struct Cursor {
@@ -72,16 +84,21 @@ class ReplayFeeder {
     std::size_t next_phoneme = 0;
     std::size_t next_sample = 0;
     std::int64_t offset_ns = 0;  // realtime stagger
+    std::int64_t due_ns = 0;     // realtime: when the next block's last sample is recorded
     bool ended = false;
   };
   void run() noexcept;
   bool push_block(Cursor& c, std::int64_t now_ns) noexcept;  // false: stream ended
+  std::int64_t next_due(const Cursor& c, std::int64_t start_ns) const noexcept;
+  void run_realtime() noexcept;
+  void run_as_fast_as_possible() noexcept;
 
   std::vector<Cursor> cursors_;
   ReplayConfig config_;
   Wakeup consumed_;  // rung by the workers when they consume this feeder's audio
   std::atomic<bool> abort_{false};
   std::atomic<bool> done_{false};
+  std::string scheduling_ = "normal";
   std::thread thread_;
 };
 

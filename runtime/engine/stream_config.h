@@ -21,6 +21,10 @@ struct StreamConfig {
 
 struct EngineConfig {
   int workers = 1;                   // engine worker threads (>= 1)
+  // SCHED_FIFO priority of the worker threads (1..99), sink threads one below; 0 = normal
+  // scheduling. Refused (no permission): the threads run at normal priority and
+  // Engine::scheduling() says why.
+  int realtime_priority = 0;
   // Per worker and sink: frames queued at most = sink_queue_seconds × the fps of the streams on
   // that worker (at least 1024). A sink that stalls longer loses frames (counted), nothing else.
   double sink_queue_seconds = 2.0;

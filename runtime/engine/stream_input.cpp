@@ -4,14 +4,14 @@ namespace jali::engine {
 
 StreamInput::StreamInput(std::uint32_t id, int sample_rate, rt::AudioRingConfig ring,
                          std::size_t phoneme_capacity, std::size_t control_capacity,
-                         Wakeup& worker_wakeup)
+                         ReadyStreams& worker_inbox)
     : id_(id), sample_rate_(sample_rate), ring_(ring), phonemes_(phoneme_capacity),
-      controls_(control_capacity), worker_wakeup_(worker_wakeup) {}
+      controls_(control_capacity), inbox_(worker_inbox), slot_(worker_inbox.add_slot()) {}
 
 bool StreamInput::push_audio(std::span<const float> mono, std::uint64_t first_sample,
                              std::int64_t arrival_ns) noexcept {
   const bool ok = ring_.try_push(mono, first_sample, arrival_ns);
-  if (ok) worker_wakeup_.ring();
+  if (ok) inbox_.mark(slot_);
   return ok;
 }
 
@@ -24,20 +24,20 @@ audio::BlockCallback StreamInput::block_callback() noexcept {
 
 bool StreamInput::push_phoneme(const PhonemeEvent& event, std::uint64_t release_sample) noexcept {
   const bool ok = phonemes_.try_push(TimedPhoneme{event, release_sample});
-  if (ok) worker_wakeup_.ring();
+  if (ok) inbox_.mark(slot_);
   return ok;
 }
 
 bool StreamInput::push_control(const StreamControl& control) noexcept {
   const bool ok = controls_.try_push(control);
-  if (ok) worker_wakeup_.ring();
+  if (ok) inbox_.mark(slot_);
   return ok;
 }
 
 void StreamInput::end_of_input(std::int64_t now_ns) noexcept {
   end_ns_.store(now_ns, std::memory_order_relaxed);
   ended_.store(true, std::memory_order_release);
-  worker_wakeup_.ring();
+  inbox_.mark(slot_);
 }
 
 std::uint64_t StreamInput::in_flight_frames() const noexcept {

@@ -23,6 +23,7 @@
 #include "runtime/engine/control_queue.h"
 #include "runtime/engine/phoneme_queue.h"
 #include "runtime/engine/stream_control.h"
+#include "runtime/engine/ready_streams.h"
 #include "runtime/engine/wakeup.h"
 #include "runtime/rt/spsc_audio_ring.h"
 
@@ -30,13 +31,15 @@ namespace jali::engine {
 
 class StreamInput {
  public:
-  // Control thread (the engine makes these). `worker_wakeup` is the owning worker's doorbell.
+  // Control thread (the engine makes these). `worker_inbox` is the owning worker's inbox; this
+  // stream takes a slot in it, marked after every hand-over.
   StreamInput(std::uint32_t id, int sample_rate, rt::AudioRingConfig ring, std::size_t phoneme_capacity,
-              std::size_t control_capacity, Wakeup& worker_wakeup);
+              std::size_t control_capacity, ReadyStreams& worker_inbox);
   StreamInput(const StreamInput&) = delete;
   StreamInput& operator=(const StreamInput&) = delete;
 
   std::uint32_t id() const noexcept { return id_; }
+  std::uint32_t inbox_slot() const noexcept { return slot_; }
   int sample_rate() const noexcept { return sample_rate_; }
 
   // Audio producer only. `first_sample` = stream index of mono[0] (jumps forward over lost
@@ -73,7 +76,8 @@ class StreamInput {
   rt::SpscAudioRing ring_;
   PhonemeQueue phonemes_;
   ControlQueue controls_;
-  Wakeup& worker_wakeup_;
+  ReadyStreams& inbox_;
+  std::uint32_t slot_;  // in inbox_
   std::atomic<Wakeup*> listener_{nullptr};
   std::atomic<std::uint64_t> consumed_frames_{0};  // worker-written
   std::atomic<bool> ended_{false};

@@ -14,24 +14,31 @@ namespace jali::engine {
 
 class Wakeup {
  public:
+  // `spins`: how long wait() spins on the count before it sleeps in the kernel (moodycamel's
+  // default 10 000 suits a consumer that expects work within microseconds).
+  explicit Wakeup(int spins = 10000) : sem_(0, spins) {}
+
   // Any thread.
   void ring() noexcept { sem_.signal(); }
   // Owner thread: sleeps until rung (at least once since the last wait), then absorbs every
   // ring that piled up, so one wake serves them all.
   void wait() noexcept {
     sem_.wait();
-    while (sem_.tryWait()) {
-    }
+    absorb();
   }
   // As wait(), giving up after `timeout`. True if rung.
   bool wait_for(std::chrono::microseconds timeout) noexcept {
     if (!sem_.wait(static_cast<std::int64_t>(timeout.count()))) return false;
-    while (sem_.tryWait()) {
-    }
+    absorb();
     return true;
   }
 
  private:
+  void absorb() noexcept {
+    while (sem_.tryWaitMany(1 << 20) > 0) {
+    }
+  }
+
   moodycamel::LightweightSemaphore sem_;
 };
 

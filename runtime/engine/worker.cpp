@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
 #include "runtime/rt/realtime_scope.h"
+#include "runtime/rt/thread_priority.h"
 #include "runtime/rt/wall_clock.h"
 
 namespace jali::engine {
@@ -20,12 +22,12 @@ PipelineConfig with_id(PipelineConfig c, std::uint32_t id) {
 }  // namespace
 
 EngineStream::EngineStream(std::uint32_t id, const StreamConfig& cfg, int worker_index,
-                           Wakeup& worker_wakeup)
+                           ReadyStreams& worker_inbox)
     : config(cfg),
       worker(worker_index),
       input(id, cfg.pipeline.sample_rate,
             rt::ring_config_for(cfg.pipeline.sample_rate, cfg.ring_seconds, cfg.min_block_frames),
-            cfg.phoneme_capacity, cfg.control_capacity, worker_wakeup),
+            cfg.phoneme_capacity, cfg.control_capacity, worker_inbox),
       pipeline(with_id(cfg.pipeline, id)),
       clock(cfg.pipeline.sample_rate),
       horizon(pipeline.horizon()),
@@ -36,14 +38,24 @@ EngineStream::EngineStream(std::uint32_t id, const StreamConfig& cfg, int worker
 }
 
 Worker::Worker(int index, std::vector<EngineStream*> streams, std::vector<sinks::SinkRunner*> sinks,
-               std::size_t audio_chunk_frames, Wakeup& wakeup, Wakeup& finished_signal)
+               std::size_t audio_chunk_frames, ReadyStreams& inbox, Wakeup& finished_signal)
     : index_(index),
-      streams_(std::move(streams)),
+      streams_(inbox.slots(), nullptr),
       sinks_(std::move(sinks)),
       audio_scratch_(std::max<std::size_t>(audio_chunk_frames, 1)),
       frame_scratch_(kFrameScratch),
-      wakeup_(wakeup),
-      finished_signal_(finished_signal) {}
+      inbox_(inbox),
+      finished_signal_(finished_signal) {
+  misses_.reserve(kMissLog);
+  for (EngineStream* s : streams) {
+    const std::uint32_t slot = s->input.inbox_slot();
+    if (slot >= streams_.size() || streams_[slot] != nullptr)
+      throw std::logic_error("Worker: stream slots do not match the inbox");
+    streams_[slot] = s;
+  }
+  for (EngineStream* s : streams_)
+    if (s == nullptr) throw std::logic_error("Worker: an inbox slot has no stream");
+}
 
 Worker::~Worker() { stop(); }
 
@@ -52,20 +64,22 @@ void Worker::start() {
   thread_ = std::thread([this] { run(); });
 }
 
+std::string Worker::set_fifo_priority(int priority) { return rt::set_fifo_priority(thread_, priority); }
+
 void Worker::stop() noexcept {
   if (!thread_.joinable()) return;
   stopping_.store(true, std::memory_order_release);
-  wakeup_.ring();
+  inbox_.ring();
   thread_.join();
 }
 
 void Worker::run() noexcept {
   for (;;) {
-    wakeup_.wait();
+    inbox_.wait();
     const bool stopping = stopping_.load(std::memory_order_acquire);
     {
       rt::RealtimeScope scope;
-      for (EngineStream* s : streams_) service(*s);
+      inbox_.take([this](std::uint32_t slot) { service(*streams_[slot]); });
       if (stopping) {
         // Whatever input is still open ends now, with what it has.
         const std::int64_t now = rt::steady_now_ns();
@@ -206,7 +220,10 @@ void Worker::emit(EngineStream& s) noexcept {
       s.counters.latency.record(latency);
       max_latency = std::max(max_latency, latency);
       sum_latency += latency;
-      if (latency > s.deadline_ns) ++misses;
+      if (latency > s.deadline_ns) {
+        ++misses;
+        if (misses_.size() < misses_.capacity()) misses_.push_back({s.arrival_ns, now});
+      }
       for (sinks::SinkRunner* sink : sinks_)
         if (!sink->try_push(index_, f)) ++dropped;
     }

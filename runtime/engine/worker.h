@@ -1,8 +1,9 @@
 #pragma once
 // An engine worker: one thread that owns a set of streams and runs their pipelines.
 //
-// Per wake (its doorbell rings when audio, a phoneme, a control or end-of-input arrives, or on
-// stop) it services each of its streams inside a rt::RealtimeScope: live controls are applied
+// Per wake (its inbox, ReadyStreams, is marked when audio, a phoneme, a control or end-of-input
+// arrives for one of its streams, or rung on stop) it services each stream marked since the last
+// pass, and only those, inside a rt::RealtimeScope: live controls are applied
 // to the pipeline first and again before every audio chunk (so between two frames); phonemes from the ingest queue go to
 // a held list; audio chunks from the ring go through the stream's clock (gaps become push_gap,
 // repeated samples are skipped) into the pipeline, split exactly at the release sample of each
@@ -13,15 +14,18 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "runtime/engine/latency_histogram.h"
 #include "runtime/engine/phoneme_queue.h"
+#include "runtime/engine/ready_streams.h"
 #include "runtime/engine/stream_config.h"
 #include "runtime/engine/stream_input.h"
 #include "runtime/engine/stream_stats.h"
 #include "runtime/engine/wakeup.h"
+#include "runtime/rt/platform_stall_probe.h"
 #include "runtime/rt/stream_clock.h"
 #include "runtime/sinks/sink_runner.h"
 #include "runtime/voice_pipeline.h"
@@ -53,7 +57,7 @@ struct StreamCounters {
 // Everything of one stream. Built on the control thread; after start() only its worker touches
 // the pipeline, clock and held list.
 struct EngineStream {
-  EngineStream(std::uint32_t id, const StreamConfig& config, int worker, Wakeup& worker_wakeup);
+  EngineStream(std::uint32_t id, const StreamConfig& config, int worker, ReadyStreams& worker_inbox);
 
   StreamConfig config;
   int worker;
@@ -76,15 +80,21 @@ struct EngineStream {
 
 class Worker {
  public:
-  // `streams`: the ones this worker owns. `sinks`: every sink runner (this worker is producer
-  // `index` of each). Scratch allocated here.
+  // `streams`: the ones this worker owns, each holding a slot of `inbox`. `sinks`: every sink
+  // runner (this worker is producer `index` of each). Scratch allocated here.
   Worker(int index, std::vector<EngineStream*> streams, std::vector<sinks::SinkRunner*> sinks,
-         std::size_t audio_chunk_frames, Wakeup& wakeup, Wakeup& finished_signal);
+         std::size_t audio_chunk_frames, ReadyStreams& inbox, Wakeup& finished_signal);
   ~Worker();
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
 
   void start();
+  // Control thread, after start(): SCHED_FIFO at `priority`; "" or why not (rt::set_fifo_priority).
+  std::string set_fifo_priority(int priority);
+  // After stop(): the first kMissLog deadline misses (arrival, emit), to be read against the
+  // platform's stalls (rt::PlatformStallProbe). Later misses are counted, not kept.
+  static constexpr std::size_t kMissLog = 4096;
+  const std::vector<rt::MissWindow>& misses() const noexcept { return misses_; }
   // Control thread: services what is queued, finishes every stream still open, joins.
   void stop() noexcept;
 
@@ -103,11 +113,12 @@ class Worker {
   void publish_counters(EngineStream& s) noexcept;
 
   int index_;
-  std::vector<EngineStream*> streams_;
+  std::vector<EngineStream*> streams_;  // indexed by inbox slot
   std::vector<sinks::SinkRunner*> sinks_;
   std::vector<float> audio_scratch_;
   std::vector<Frame> frame_scratch_;
-  Wakeup& wakeup_;
+  std::vector<rt::MissWindow> misses_;  // reserved kMissLog
+  ReadyStreams& inbox_;
   Wakeup& finished_signal_;
   std::atomic<bool> stopping_{false};
   std::thread thread_;

@@ -3,6 +3,7 @@
 #include <bit>
 
 #include "runtime/engine/wakeup.h"
+#include "runtime/rt/thread_priority.h"
 
 #include <algorithm>
 #include <exception>
@@ -61,6 +62,8 @@ void SinkRunner::start() {
   if (thread_.joinable()) throw std::logic_error("SinkRunner::start: already running");
   thread_ = std::thread([this] { run(); });
 }
+
+std::string SinkRunner::set_fifo_priority(int priority) { return rt::set_fifo_priority(thread_, priority); }
 
 void SinkRunner::stop() noexcept {
   if (!thread_.joinable()) return;

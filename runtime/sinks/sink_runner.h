@@ -30,6 +30,8 @@ class SinkRunner {
 
   // Control thread.
   void start();
+  // Control thread, after start(): SCHED_FIFO at `priority`; "" or why not (rt::set_fifo_priority).
+  std::string set_fifo_priority(int priority);
   // Control thread, after every producer has stopped pushing: drains what is queued, closes the
   // sink, joins the thread. Idempotent.
   void stop() noexcept;

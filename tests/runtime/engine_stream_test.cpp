@@ -139,3 +139,29 @@ TEST_CASE("real-time replay gives the same frames as as-fast-as-possible, with m
               u.name.c_str(), static_cast<unsigned long long>(s.frames), s.latency_mean_ns * 1e-6,
               s.latency_p99_ns * 1e-6, s.latency_max_ns * 1e-6, static_cast<unsigned long long>(s.deadline_misses));
 }
+
+TEST_CASE("real-time replay on a feeder tick, with real-time workers, gives the as-fast-as-possible frames",
+          "[engine][realtime-pacing]") {
+  // Many simulated devices are served on a tick (one feeder wake pushes every block due), the
+  // workers and feeder run SCHED_FIFO where the system allows it: neither may change a frame.
+  const Utterance u = load_utterance("festival_slt_question");
+  RunOptions fast;
+  fast.latency = 0.04;
+  fast.streams = 6;
+  fast.workers = 2;
+  const EngineRun a = run_engine(u, fast);
+  RunOptions rt = fast;
+  rt.realtime = true;
+  rt.feeder_tick = 0.003;
+  rt.priority = 40;
+  const EngineRun b = run_engine(u, rt);
+  std::printf("\nreal-time replay on a 3 ms tick, 6 streams on 2 workers: threads %s\n", b.scheduling.c_str());
+  for (int s = 0; s < fast.streams; ++s) {
+    CHECK(max_abs_diff(a.frames[s], b.frames[s]) == 0.0);
+    CHECK(b.checks[s].index_breaks == 0);
+    for (const Frame& f : b.frames[s]) REQUIRE(f.emit_ns >= f.audio_arrival_ns);
+  }
+  const auto total = b.stats.total();
+  CHECK(total.audio_blocks_dropped == 0);
+  CHECK(total.frames_dropped == 0);
+}

@@ -61,6 +61,7 @@ struct EngineRun {
   std::vector<std::vector<Frame>> frames;  // per stream
   engine::EngineStats stats;
   std::vector<sinks::StreamCheck> checks;
+  std::string scheduling;  // the engine's and the feeder's
 };
 
 struct RunOptions {
@@ -71,12 +72,15 @@ struct RunOptions {
   int workers = 1;
   int streams = 1;
   double fps = 60.0;
+  double feeder_tick = 0.0;  // seconds (ReplayConfig::tick_seconds)
+  int priority = 0;          // SCHED_FIFO: workers at this, feeder one above (0: normal)
 };
 
 // Replays `u` into `options.streams` identical streams and collects their frames.
 inline EngineRun run_engine(const Utterance& u, const RunOptions& options) {
   engine::EngineConfig ec;
   ec.workers = options.workers;
+  ec.realtime_priority = options.priority;
   // Declared before the engine: if anything below throws, the engine's destructor still
   // drains into a sink that exists.
   sinks::MemorySink sink;
@@ -100,6 +104,8 @@ inline EngineRun run_engine(const Utterance& u, const RunOptions& options) {
   engine::ReplayConfig rc;
   rc.realtime = options.realtime;
   rc.block_frames = options.block;
+  rc.tick_seconds = options.feeder_tick;
+  rc.realtime_priority = options.priority > 0 ? options.priority + 1 : 0;
   engine::ReplayFeeder feeder(std::move(replay), rc);
   e.start();
   feeder.start();
@@ -107,6 +113,7 @@ inline EngineRun run_engine(const Utterance& u, const RunOptions& options) {
   e.wait_finished(std::chrono::seconds(120));
   e.stop();
   EngineRun run;
+  run.scheduling = e.scheduling() + "; feeder " + feeder.scheduling();
   run.stats = e.stats();
   for (int i = 0; i < options.streams; ++i) {
     run.frames.push_back(sink.frames(static_cast<std::uint32_t>(i)));

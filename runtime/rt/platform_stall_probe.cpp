@@ -1,0 +1,112 @@
+#include "runtime/rt/platform_stall_probe.h"
+
+#include <pthread.h>
+#include <sched.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "runtime/rt/thread_priority.h"
+#include "runtime/rt/wall_clock.h"
+
+namespace jali::rt {
+
+struct PlatformStallProbe::PerCpu {
+  int cpu = 0;
+  std::vector<PlatformStall> stalls;  // reserved: the probe thread never allocates
+  std::uint64_t stall_count = 0;
+  std::uint64_t wakeups = 0;
+  std::int64_t max_late_ns = 0;
+  std::thread thread;
+};
+
+PlatformStallProbe::PlatformStallProbe(StallProbeConfig config) : config_(config) {
+  if (!(config.period_seconds > 0.0 && config.period_seconds < 1.0))
+    throw std::invalid_argument("stall probe: period must be in (0, 1) s");
+  if (!(config.stall_threshold_seconds > 0.0)) throw std::invalid_argument("stall probe: threshold must be > 0");
+}
+
+PlatformStallProbe::~PlatformStallProbe() { stop(); }
+
+void PlatformStallProbe::start() {
+  if (!cpus_.empty()) throw std::logic_error("stall probe: already started");
+  const unsigned n = std::max(1u, std::thread::hardware_concurrency());
+  std::string refused;
+  for (unsigned c = 0; c < n; ++c) {
+    auto p = std::make_unique<PerCpu>();
+    p->cpu = static_cast<int>(c);
+    p->stalls.reserve(config_.max_stalls);
+    PerCpu& ref = *p;
+    p->thread = std::thread([this, &ref] { run(ref); });
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(c, &set);
+    pthread_setaffinity_np(p->thread.native_handle(), sizeof set, &set);  // best effort
+    if (config_.realtime_priority > 0 && refused.empty())
+      refused = set_fifo_priority(p->thread, config_.realtime_priority);
+    cpus_.push_back(std::move(p));
+  }
+  if (config_.realtime_priority > 0)
+    scheduling_ = refused.empty() ? "SCHED_FIFO " + std::to_string(config_.realtime_priority) : "normal (" + refused + ")";
+}
+
+void PlatformStallProbe::run(PerCpu& p) noexcept {
+  const auto period = static_cast<std::int64_t>(std::llround(config_.period_seconds * 1e9));
+  const auto threshold = static_cast<std::int64_t>(std::llround(config_.stall_threshold_seconds * 1e9));
+  std::int64_t next = steady_now_ns() + period;
+  while (!stopping_.load(std::memory_order_acquire)) {
+    timespec ts{static_cast<time_t>(next / 1000000000), static_cast<long>(next % 1000000000)};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
+    }
+    const std::int64_t now = steady_now_ns();
+    const std::int64_t late = now - next;
+    ++p.wakeups;
+    p.max_late_ns = std::max(p.max_late_ns, late);
+    if (late > threshold) {
+      ++p.stall_count;
+      if (p.stalls.size() < p.stalls.capacity()) p.stalls.push_back({p.cpu, next, now});
+    }
+    next += period;
+    if (next < now) next = now + period;  // after a stall, resume the period from now
+  }
+}
+
+void PlatformStallProbe::stop() noexcept {
+  if (cpus_.empty() || !cpus_.front()->thread.joinable()) return;
+  stopping_.store(true, std::memory_order_release);
+  stalls_.clear();
+  for (auto& p : cpus_) {
+    p->thread.join();
+    stalls_.insert(stalls_.end(), p->stalls.begin(), p->stalls.end());
+    stall_count_ += p->stall_count;
+    wakeups_ += p->wakeups;
+    max_late_ns_ = std::max(max_late_ns_, p->max_late_ns);
+  }
+  std::sort(stalls_.begin(), stalls_.end(),
+            [](const PlatformStall& a, const PlatformStall& b) { return a.woke_ns < b.woke_ns; });
+}
+
+std::uint64_t explained_by_stalls(std::span<const MissWindow> misses, std::span<const PlatformStall> stalls) noexcept {
+  std::int64_t longest = 0;
+  for (const PlatformStall& s : stalls) longest = std::max(longest, s.woke_ns - s.expected_ns);
+  std::uint64_t explained = 0;
+  for (const MissWindow& m : misses) {
+    // A stall covers [expected, woke + (woke - expected)]. Sorted by wake time, the candidates
+    // woke no earlier than arrival - longest and no later than emit + longest.
+    auto it = std::lower_bound(stalls.begin(), stalls.end(), m.arrival_ns - longest,
+                               [](const PlatformStall& s, std::int64_t t) { return s.woke_ns < t; });
+    for (; it != stalls.end() && it->woke_ns <= m.emit_ns + longest; ++it) {
+      const std::int64_t covered_end = it->woke_ns + (it->woke_ns - it->expected_ns);
+      if (it->expected_ns <= m.emit_ns && covered_end >= m.arrival_ns) {
+        ++explained;
+        break;
+      }
+    }
+  }
+  return explained;
+}
+
+}  // namespace jali::rt
