@@ -76,7 +76,9 @@ int run_bench_command(int argc, char** argv) {
   app.add_flag("--max", max, "as fast as possible: throughput (real-time factor)")->excludes(rt);
   app.add_flag("--json", json, "print one JSON object instead of the table");
   app.add_option("--compare", compare, "print ratios against a saved `--json` run");
-  auto* fc = app.add_flag("--find-capacity", find_capacity, "largest stream count with zero misses and drops (real time)");
+  auto* fc = app.add_flag("--find-capacity", find_capacity,
+                          "largest stream count with zero drops and no deadline miss outside a platform stall (real time)");
+  app.add_flag("--strict-misses", s.strict_misses, "--find-capacity: count every deadline miss, platform stalls too");
   app.add_option("--capacity-limit", capacity_limit, "upper bound of the capacity search")->check(CLI::Range(1, 65536));
   app.add_option("--sweep-latency", sweep, "comma-separated look-aheads (ms): fidelity vs the offline render")->excludes(fc);
   try {
@@ -116,7 +118,9 @@ int run_bench_command(int argc, char** argv) {
   if (json) std::cout << j.dump(2) << "\n";
   else {
     std::cout << jali::bench::format_table(r);
-    if (capacity >= 0) std::cout << "  capacity: " << capacity << " streams with zero misses and drops\n";
+    if (capacity >= 0)
+      std::cout << "  capacity: " << capacity << " streams with zero drops and "
+                << (s.strict_misses ? "zero deadline misses\n" : "no deadline miss outside a platform stall\n");
   }
   if (!compare.empty()) (json ? std::cerr : std::cout) << jali::bench::format_compare(j, baseline);
   return 0;

@@ -44,6 +44,9 @@ nlohmann::json to_json(const BenchResult& r) {
   j["peak_rss_mb"] = r.peak_rss_mb;
   j["memory_per_stream_kb"] = r.memory_per_stream_kb;
   j["scheduling"] = r.scheduling;
+  j["platform"] = {{"stalls", r.platform_stalls}, {"max_late_ms", r.platform_max_late_ms},
+                   {"explained_misses", r.explained_misses},
+                   {"engine_misses", r.deadline_misses - r.explained_misses}};
   j["settings"] = {{"seconds", s.seconds}, {"latency_ms", s.latency_ms}, {"fps", s.fps}, {"rate", s.rate},
                    {"profile", s.profile}, {"mode", s.realtime ? "realtime" : "max"},
                    {"deadline_ms", s.deadline_ms}, {"aligner_lag_ms", s.aligner_lag_ms},
@@ -74,6 +77,10 @@ std::string format_table(const BenchResult& r) {
   o += fmt("  frames %.0f, deadline misses %.0f, drops %.0f, datagrams sent %.0f / received %.0f\n", static_cast<double>(r.frames),
            static_cast<double>(r.deadline_misses), static_cast<double>(r.drops), static_cast<double>(r.datagrams_sent),
            static_cast<double>(r.datagrams_received));
+  if (s.realtime)
+    o += fmt("  platform: real-time probe woken up to %.3f ms late, %.0f stall(s) > D/2; misses in a stall or its recovery %.0f, outside %.0f\n",
+             r.platform_max_late_ms, static_cast<double>(r.platform_stalls), static_cast<double>(r.explained_misses),
+             static_cast<double>(r.deadline_misses - r.explained_misses));
   o += fmt("  audio %.1f s in %.2f s wall; CPU %.0f %% of a core; real-time factor %.1fx per core", r.audio_seconds,
            r.wall_seconds, r.cpu_percent, r.realtime_factor);
   o += s.realtime ? " (paced: not a throughput figure)\n"

@@ -1,4 +1,5 @@
 #include "runtime/bench/bench_run.h"
+#include "runtime/rt/platform_stall_probe.h"
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -186,8 +187,13 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   if (!s.realtime) rc.max_ahead_seconds = kMaxModeAheadSeconds;
   engine::ReplayFeeder feeder(std::move(replay), rc);
 
+  rt::StallProbeConfig pc;
+  pc.stall_threshold_seconds = s.deadline_ms / 2000.0;
+  pc.realtime_priority = s.realtime_priority > 0 ? 90 : 0;
+  rt::PlatformStallProbe probe(pc);
   const double cpu0 = cpu_seconds_now();
   const auto t0 = std::chrono::steady_clock::now();
+  if (s.realtime) probe.start();
   engine.start();
   r.scheduling = engine.scheduling();
   feeder.start();
@@ -198,7 +204,12 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   const auto t1 = std::chrono::steady_clock::now();
   feeder.stop();
   engine.stop();
+  probe.stop();
   receiver.stop();
+  r.platform_stalls = probe.stall_count();
+  r.platform_max_late_ms = static_cast<double>(probe.max_late_ns()) * 1e-6;
+  const std::vector<rt::MissWindow> misses = engine.miss_windows();
+  r.explained_misses = rt::explained_by_stalls(misses, probe.stalls());
   r.wall_seconds = std::chrono::duration<double>(t1 - t0).count();
   r.cpu_seconds = cpu_seconds_now() - cpu0;
   if (!finished) std::fprintf(stderr, "jali bench: warning: the run did not finish in time; figures cover what ran\n");
@@ -233,13 +244,16 @@ CapacityResult find_capacity(const BenchSettings& base, int limit, void (*progre
   auto trial = [&](int n) {
     s.streams = n;
     BenchResult r = run_bench(s, m, compute);
-    const bool ok = r.deadline_misses == 0 && r.drops == 0 && r.frames > 0;
+    const std::uint64_t blamed = s.strict_misses ? r.deadline_misses : r.deadline_misses - r.explained_misses;
+    const bool ok = blamed == 0 && r.drops == 0 && r.frames > 0;
     c.trials.emplace_back(n, ok);
     if (progress != nullptr) {
       char line[200];
-      std::snprintf(line, sizeof line, "%d streams: %s (%llu misses, %llu drops, latency p99 %.3f ms)", n,
+      std::snprintf(line, sizeof line,
+                    "%d streams: %s (%llu misses, %llu of them in platform stalls; %llu drops, latency p99 %.3f ms, CPU %.0f %%)", n,
                     ok ? "ok" : "FAIL", static_cast<unsigned long long>(r.deadline_misses),
-                    static_cast<unsigned long long>(r.drops), r.latency_ms.p99);
+                    static_cast<unsigned long long>(r.explained_misses), static_cast<unsigned long long>(r.drops),
+                    r.latency_ms.p99, r.cpu_percent);
       progress(line);
     }
     if (ok && n > c.streams) {

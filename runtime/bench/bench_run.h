@@ -28,6 +28,9 @@ struct BenchSettings {
   double feeder_tick_ms = 0.5;
   // SCHED_FIFO priority of the engine's workers (sinks one below); 0 = normal scheduling.
   int realtime_priority = 50;
+  // --find-capacity: a trial passes with zero drops and no deadline miss outside a platform
+  // stall (the default: on a shared host the stalls are the neighbours'), or, strict, zero misses.
+  bool strict_misses = false;
   std::string audio;          // empty: the bundled corpus utterance
   std::string phonemes;
 };
@@ -62,6 +65,12 @@ struct BenchResult {
   double peak_rss_mb = 0.0;
   double memory_per_stream_kb = 0.0;
   std::string scheduling;           // Engine::scheduling(): what the priority request got
+  // The platform, measured alongside in real time (rt::PlatformStallProbe, FIFO 90, per CPU):
+  // wake-ups of a real-time probe later than D / 2, and the misses that overlap one of them or
+  // its recovery. deadline_misses - explained_misses is what the engine itself is to blame for.
+  std::uint64_t platform_stalls = 0;
+  double platform_max_late_ms = 0.0;
+  std::uint64_t explained_misses = 0;
 };
 
 // The per-frame compute probe: one VoicePipeline on this thread, fed exactly up to each frame's
@@ -72,8 +81,9 @@ HdrHistogram probe_compute(const BenchMaterial& m, const BenchSettings& s);
 BenchResult run_bench(const BenchSettings& s);
 BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrHistogram& compute);
 
-// The largest stream count in [1, limit] whose real-time run has zero deadline misses and zero
-// drops; `progress` (may be null) gets one line per trial.
+// The largest stream count in [1, limit] whose real-time run has zero drops and no deadline miss
+// outside a platform stall (strict_misses: zero misses); `progress` (may be null) gets one line
+// per trial.
 struct CapacityResult {
   int streams = 0;
   BenchResult at_capacity;

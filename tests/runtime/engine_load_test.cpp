@@ -119,13 +119,14 @@ void print(const char* what, const LoadResult& r) {
 // `strict`: the acceptance figures (zero deadline misses, RSS growth < 1 %), meant for a machine
 // that is not also running other jobs. The quick versions check everything else and print the
 // misses: on a shared, overloaded CI box a 2 ms deadline measures the neighbours.
-// Strict and real time: every miss must coincide with a platform stall, a moment when the
-// machine itself ran no real-time thread for longer than D / 2 (rt::PlatformStallProbe); with
-// no stall, that is zero misses. Printed either way, so a run on a quiet host shows the raw count.
+// Real time, the misses are also read against the platform (rt::PlatformStallProbe: moments when
+// the machine itself ran no real-time thread for longer than D / 2) and printed: how many fall in
+// such a stall or its recovery, how many the engine is to blame for. The check stays the raw
+// count: the acceptance asks for zero misses, and a host that stalls cannot give that.
 void require_clean(const LoadResult& r, bool strict) {
   CHECK(r.total.finished);
   CHECK(r.total.deadline_misses <= r.total.frames);
-  if (strict) CHECK(r.total.deadline_misses - r.explained_misses == 0);
+  if (strict) CHECK(r.total.deadline_misses == 0);
   CHECK(r.total.audio_blocks_dropped == 0);
   CHECK(r.total.phonemes_dropped == 0);
   CHECK(r.total.frames_dropped == 0);

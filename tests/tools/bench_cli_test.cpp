@@ -72,6 +72,19 @@ TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema
   CHECK(s["fps"] == 60.0);
   CHECK(s["profile"] == "native");
   CHECK(s["seconds"] == 2.0);
+  CHECK(s["rt_priority"] == 50);
+  CHECK(s["feeder_tick_ms"] == 0.5);
+  // What the scheduler granted (SCHED_FIFO where permitted, else normal and why).
+  CHECK(j["scheduling"].is_string());
+  CHECK(!j["scheduling"].get<std::string>().empty());
+  // The platform measured alongside: stalls of a real-time probe, and how the misses split.
+  const json& p = j["platform"];
+  REQUIRE(p.is_object());
+  CHECK(p["stalls"].is_number_unsigned());
+  CHECK(p["max_late_ms"].get<double>() >= 0.0);
+  const auto explained = p["explained_misses"].get<std::uint64_t>();
+  CHECK(explained <= j["deadline_misses"].get<std::uint64_t>());
+  CHECK(p["engine_misses"].get<std::uint64_t>() + explained == j["deadline_misses"].get<std::uint64_t>());
 }
 
 TEST_CASE("bench: the table, --max with two streams, and --compare against a saved run") {
