@@ -139,6 +139,10 @@ int run_live(int argc, char** argv) {
       ->check(CLI::Range(16000, 48000));
   app.add_option("--block", block, "frames per device callback asked for")->check(CLI::Range(16, 8192));
   app.add_option("--client-name", client_name, "JACK client name (JACK backends)");
+  int rt_priority = 50;
+  app.add_option("--rt-priority", rt_priority,
+                 "SCHED_FIFO priority of the engine worker (sink one below); 0 = normal scheduling")
+      ->check(CLI::Range(0, 99));
   app.add_option("--phonemes-from", phonemes_from,
                  "where phoneme events come from: recognizer (pocketsphinx on the captured audio), "
                  "stdin (JSON lines), osc (OSC/UDP on --listen), none")
@@ -186,7 +190,10 @@ int run_live(int argc, char** argv) {
   // The sinks outlive the engine: its destructor still drains frames into them.
   std::unique_ptr<jali::sinks::FrameSink> sink;
   jali::cli::OscAndMeterSinks osc_and_meter;
-  jali::engine::Engine engine;
+  jali::engine::EngineConfig engine_config;
+  // Live: the worker must keep up with the device whatever else runs, as audio servers' threads do.
+  engine_config.realtime_priority = rt_priority;
+  jali::engine::Engine engine(engine_config);
   jali::engine::StreamConfig sc;
   sc.pipeline.sample_rate = sample_rate;
   sc.pipeline.fps = fps;
@@ -227,6 +234,7 @@ int run_live(int argc, char** argv) {
   std::signal(SIGINT, on_sigint);
   std::signal(SIGTERM, on_sigint);
   engine.start();
+  std::fprintf(stderr, "jali live: threads: %s\n", engine.scheduling().c_str());
   std::optional<LineIngest> ingest;
   if (phonemes_from == "stdin") {
     ingest.emplace(STDIN_FILENO, engine.input(id));

@@ -134,6 +134,10 @@ int run_stream(int argc, char** argv) {
   jali::cli::add_sink_options(app, sink_options, "show a live JA/LI and viseme meter of the first stream on stderr");
   app.add_option("--streams", streams, "replicas of the single AUDIO/--phonemes pair")->check(CLI::Range(1, 4096));
   app.add_option("--workers", workers, "engine worker threads")->check(CLI::Range(1, 256));
+  int rt_priority = 0;
+  app.add_option("--rt-priority", rt_priority,
+                 "SCHED_FIFO priority of the engine workers (sinks one below, --realtime replay one above); 0 = normal")
+      ->check(CLI::Range(0, 99));
   app.add_option("--block", block, "samples per replayed audio block")->check(CLI::Range(1, 65536));
   app.add_option("--stats", stats_mode, "JA/LI statistics (streaming uses running)")
       ->check(CLI::IsMember({"running", "global"}));
@@ -198,6 +202,7 @@ int run_stream(int argc, char** argv) {
   jali::cli::OscAndMeterSinks osc_and_meter;
   jali::engine::EngineConfig engine_config;
   engine_config.workers = workers;
+  engine_config.realtime_priority = rt_priority;
   jali::engine::Engine engine(engine_config);
   std::vector<jali::engine::ReplayStream> replay;
   const std::size_t count = inputs.size() > 1 ? inputs.size() : static_cast<std::size_t>(streams);
@@ -233,6 +238,7 @@ int run_stream(int argc, char** argv) {
   jali::engine::ReplayConfig rc;
   rc.realtime = realtime;
   rc.block_frames = block;
+  rc.realtime_priority = realtime && rt_priority > 0 ? std::min(99, rt_priority + 1) : 0;
   jali::engine::ReplayFeeder feeder(std::move(replay), rc);
 
   std::signal(SIGUSR1, on_sigusr1);
@@ -240,6 +246,9 @@ int run_stream(int argc, char** argv) {
   std::signal(SIGTERM, on_sigint);
   engine.start();
   feeder.start();
+  if (rt_priority > 0)
+    std::fprintf(stderr, "jali stream: threads: %s%s\n", engine.scheduling().c_str(),
+                 realtime ? (", replay " + feeder.scheduling()).c_str() : "");
   const auto t0 = std::chrono::steady_clock::now();
   auto next_stats = t0 + std::chrono::duration<double>(stats_interval);
   bool interrupted = false;

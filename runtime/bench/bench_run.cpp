@@ -158,7 +158,9 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   const double rss_before = resident_mb();
   engine::EngineConfig ec;
   ec.workers = s.workers;
-  ec.realtime_priority = s.realtime_priority;
+  // Real-time priority is for meeting deadlines; --max measures throughput, where preempting the
+  // feeder at every block only adds context switches (measured: 880x -> 580-660x per core).
+  ec.realtime_priority = s.realtime ? s.realtime_priority : 0;
   engine::Engine engine(ec);
   std::vector<engine::ReplayStream> replay;
   for (int i = 0; i < s.streams; ++i) {

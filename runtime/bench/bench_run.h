@@ -26,7 +26,8 @@ struct BenchSettings {
   std::size_t block = 256;    // samples per replayed audio block
   // Real time: the simulated devices are served on this tick (ReplayConfig::tick_seconds).
   double feeder_tick_ms = 0.5;
-  // SCHED_FIFO priority of the engine's workers (sinks one below); 0 = normal scheduling.
+  // Real time: SCHED_FIFO priority of the engine's workers (sinks one below, feeder one above);
+  // 0 = normal scheduling. --max runs at normal priority.
   int realtime_priority = 50;
   // --find-capacity: a trial passes with zero drops and no deadline miss outside a platform
   // stall (the default: on a shared host the stalls are the neighbours'), or, strict, zero misses.
