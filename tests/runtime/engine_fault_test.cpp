@@ -72,9 +72,10 @@ TEST_CASE("audio gaps advance media time, are counted, and never shift later pho
       for (std::size_t i = b * block; i < std::min(zeroed.size(), (b + 1) * block); ++i) zeroed[i] = 0.0f;
 
   auto run = [&](bool with_gaps, const std::vector<float>& audio) {
+    // Sinks first: the engine's destructor drains into them.
+    sinks::MemorySink sink;
     engine::Engine e;
     const auto id = e.add_stream(config_for(u, 0.3));
-    sinks::MemorySink sink;
     e.add_sink(sink);
     e.start();
     auto& in = e.input(id);
@@ -109,9 +110,10 @@ TEST_CASE("bursts of late, out-of-order and duplicate phonemes are counted; outp
           "[engine][fault]") {
   const Utterance u = load_utterance("flite_slt_fricative");
   const int rate = u.clip.sample_rate;
+  // Sinks first: the engine's destructor drains into them.
+  sinks::MemorySink sink;
   engine::Engine e;
   const auto id = e.add_stream(config_for(u, 0.02));
-  sinks::MemorySink sink;
   e.add_sink(sink);
   e.start();
   auto& in = e.input(id);
@@ -163,10 +165,11 @@ TEST_CASE("a stalled sink loses its own frames (counted); other sinks and the de
   const Utterance u = load_utterance("festival_kal_bilabial");
   engine::EngineConfig ec;
   ec.sink_queue_seconds = 0.5;  // 1024 frames at least: a stall beyond that overflows
-  engine::Engine e(ec);
-  std::vector<engine::ReplayStream> replay;
+  // Sinks first: the engine's destructor drains into them.
   sinks::MemorySink healthy;
   StallingSink stalled;
+  engine::Engine e(ec);
+  std::vector<engine::ReplayStream> replay;
   e.add_sink(stalled);
   e.add_sink(healthy);
   const Utterance longer = repeat_utterance(u, 12);  // ~33 s, 2000 frames per stream
@@ -201,12 +204,13 @@ TEST_CASE("a stalled sink loses its own frames (counted); other sinks and the de
 
 TEST_CASE("overflowing queues drop and count; the stream goes on", "[engine][fault]") {
   const Utterance u = load_utterance("espeak_bilabial");
+  // Sinks first: the engine's destructor drains into them.
+  sinks::MemorySink sink;
   engine::Engine e;
   engine::StreamConfig sc = config_for(u);
   sc.phoneme_capacity = 8;
   sc.ring_seconds = 0.25;
   const auto id = e.add_stream(sc);
-  sinks::MemorySink sink;
   e.add_sink(sink);
   auto& in = e.input(id);
   // Before start() nothing is consumed: the whole file and every phoneme arrive as one burst.

@@ -41,8 +41,9 @@ TEST_CASE("an engine that is never started, or stopped at once, cleans up", "[en
     e.add_stream(sc);
   }
   {
-    engine::Engine e(engine::EngineConfig{4});
+    // Sinks first: the engine's destructor drains into them.
     sinks::MemorySink sink;
+    engine::Engine e(engine::EngineConfig{4});
     e.add_sink(sink);
     e.start();
     e.stop();
@@ -52,12 +53,13 @@ TEST_CASE("an engine that is never started, or stopped at once, cleans up", "[en
 
 TEST_CASE("stop() finishes streams whose input never ended, emitting what they have", "[engine][lifecycle]") {
   const Utterance u = load_utterance("human_librivox_0880");
+  // Sinks first: the engine's destructor drains into them.
+  sinks::MemorySink sink;
   engine::Engine e;
   engine::StreamConfig sc;
   sc.pipeline.sample_rate = u.clip.sample_rate;
   sc.pipeline.latency = 0.05;
   const auto id = e.add_stream(sc);
-  sinks::MemorySink sink;
   e.add_sink(sink);
   e.start();
   auto& in = e.input(id);
@@ -86,13 +88,14 @@ TEST_CASE("every frame carries arrival and emit times; a tiny deadline is missed
     REQUIRE(f.emit_ns >= f.audio_arrival_ns);
   }
   // D = 1 ns: every frame is late, and the counter says so.
+  // Sinks first: the engine's destructor drains into them.
+  sinks::MemorySink sink(false);
   engine::Engine e;
   engine::StreamConfig sc;
   sc.pipeline.sample_rate = u.clip.sample_rate;
   sc.pipeline.latency = 0.02;
   sc.deadline_seconds = 1e-9;
   const auto id = e.add_stream(sc);
-  sinks::MemorySink sink(false);
   e.add_sink(sink);
   engine::ReplayFeeder feeder({aligned_replay(e.input(id), u)}, {});
   e.start();

@@ -47,6 +47,8 @@ LoadResult run_load(const Utterance& u, int streams, int workers, bool realtime,
   // Real time is the live case: workers at SCHED_FIFO, as `jali live` and `jali bench` run them
   // (where refused, the run is at normal priority and the printed figures say so).
   ec.realtime_priority = realtime ? 50 : 0;
+  // Sinks first: the engine's destructor drains into them.
+  sinks::MemorySink sink(false);
   engine::Engine e(ec);
   std::vector<engine::ReplayStream> replay;
   for (int i = 0; i < streams; ++i) {
@@ -56,7 +58,6 @@ LoadResult run_load(const Utterance& u, int streams, int workers, bool realtime,
     const auto id = e.add_stream(sc);
     replay.push_back(aligned_replay(e.input(id), u));
   }
-  sinks::MemorySink sink(false);
   e.add_sink(sink);
   engine::ReplayConfig rc;
   rc.realtime = realtime;
