@@ -49,6 +49,9 @@ TEST_CASE("jali live --phonemes-from osc: oscsend phonemes shape the live frames
   CHECK(std::stoi(jali::test::slurp(rc)) == 0);
   CHECK(log.find("phonemes from OSC ingest on 127.0.0.1:" + port) != std::string::npos);
   CHECK(log.find("osc ingest: 2 packets, 2 phonemes, 0 dropped") != std::string::npos);
+  // The worker's scheduling is reported: SCHED_FIFO 50 by default, or why it was refused.
+  CHECK((log.find("jali live: threads: SCHED_FIFO 50 (workers), 49 (sinks)") != std::string::npos ||
+         log.find("jali live: threads: normal (SCHED_FIFO 50: ") != std::string::npos));
 
   // MBP (column 4 + index 18 of the 21 visemes) peaks inside 2.4..2.7 s.
   std::istringstream in(jali::test::slurp(csv));
