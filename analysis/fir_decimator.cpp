@@ -55,21 +55,59 @@ JALI_WIDE_VECTOR_CLONES float FirDecimator::apply(std::span<const float> x) cons
 }
 
 JALI_WIDE_VECTOR_CLONES void FirDecimator::apply(std::span<const float> x, int count, float* out) const noexcept {
-  // Four outputs at a time: each keeps apply()'s eight partial sums (one 8-float vector,
-  // lane j = acc[j]) in the same order, so its value is the same; the four sums are
-  // independent, so their additions overlap instead of waiting on each other.
+  // Eight (then four) outputs at a time: each keeps apply()'s eight partial sums (one
+  // 8-float vector, lane j = acc[j]) in the same order, so its value is the same; the sums
+  // are independent, so their additions overlap instead of waiting on each other (eight
+  // chains keep both vector adders busy, four leave them idle half the time).
   using Eight = float __attribute__((vector_size(32)));
   // (by reference: an 8-float vector returned by value would change the ABI without AVX)
   const auto load8 = [](Eight& v, const float* p) { std::memcpy(&v, p, sizeof v); };
   const std::size_t n = h_.size();
   const std::size_t D = static_cast<std::size_t>(factor_);
+  const auto finish = [&](const Eight& a, const float* xk) {
+    float tail = 0.0f;
+    for (std::size_t t = n - n % 8; t < n; ++t) tail += h_[t] * xk[t];
+    return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7])) + tail;
+  };
   int o = 0;
+  for (; o + 8 <= count; o += 8) {
+    const float* x0 = x.data() + static_cast<std::size_t>(o) * D;
+    const float *x1 = x0 + D, *x2 = x1 + D, *x3 = x2 + D, *x4 = x3 + D, *x5 = x4 + D, *x6 = x5 + D, *x7 = x6 + D;
+    Eight a0 = {}, a1 = {}, a2 = {}, a3 = {}, a4 = {}, a5 = {}, a6 = {}, a7 = {};
+    for (std::size_t i = 0; i + 8 <= n; i += 8) {
+      Eight h, v;
+      load8(h, h_.data() + i);
+      load8(v, x0 + i);
+      a0 += h * v;
+      load8(v, x1 + i);
+      a1 += h * v;
+      load8(v, x2 + i);
+      a2 += h * v;
+      load8(v, x3 + i);
+      a3 += h * v;
+      load8(v, x4 + i);
+      a4 += h * v;
+      load8(v, x5 + i);
+      a5 += h * v;
+      load8(v, x6 + i);
+      a6 += h * v;
+      load8(v, x7 + i);
+      a7 += h * v;
+    }
+    out[o] = finish(a0, x0);
+    out[o + 1] = finish(a1, x1);
+    out[o + 2] = finish(a2, x2);
+    out[o + 3] = finish(a3, x3);
+    out[o + 4] = finish(a4, x4);
+    out[o + 5] = finish(a5, x5);
+    out[o + 6] = finish(a6, x6);
+    out[o + 7] = finish(a7, x7);
+  }
   for (; o + 4 <= count; o += 4) {
     const float* x0 = x.data() + static_cast<std::size_t>(o) * D;
     const float *x1 = x0 + D, *x2 = x1 + D, *x3 = x2 + D;
     Eight a0 = {}, a1 = {}, a2 = {}, a3 = {};
-    std::size_t i = 0;
-    for (; i + 8 <= n; i += 8) {
+    for (std::size_t i = 0; i + 8 <= n; i += 8) {
       Eight h, v0, v1, v2, v3;
       load8(h, h_.data() + i);
       load8(v0, x0 + i);
@@ -81,14 +119,10 @@ JALI_WIDE_VECTOR_CLONES void FirDecimator::apply(std::span<const float> x, int c
       a2 += h * v2;
       a3 += h * v3;
     }
-    const float* xs[4] = {x0, x1, x2, x3};
-    const Eight* sums[4] = {&a0, &a1, &a2, &a3};
-    for (int k = 0; k < 4; ++k) {
-      float tail = 0.0f;
-      for (std::size_t t = i; t < n; ++t) tail += h_[t] * xs[k][t];
-      const Eight& a = *sums[k];
-      out[o + k] = ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7])) + tail;
-    }
+    out[o] = finish(a0, x0);
+    out[o + 1] = finish(a1, x1);
+    out[o + 2] = finish(a2, x2);
+    out[o + 3] = finish(a3, x3);
   }
   for (; o < count; ++o) out[o] = apply(x.subspan(static_cast<std::size_t>(o) * D, n));
 }

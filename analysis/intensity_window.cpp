@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 namespace jali::analysis {
@@ -15,9 +16,42 @@ namespace {
 // vectorises without reassociating a reduction.
 constexpr int kLanes = 8, kFold = 256;
 
+// The fold blocks (256 samples each, from lo) are independent until they are added into
+// the double sum, one after the other. Whole blocks go four at a time, one 8-lane
+// accumulator each: four addition chains overlap instead of each addition waiting on the
+// previous one, and every lane still adds the same samples in the same order, then folds
+// in the same block order, so the result is the same bit for bit.
+using Eight = float __attribute__((vector_size(32)));
+constexpr int kBlocksTogether = 4;
+
+[[gnu::always_inline]] inline void load_eight(Eight& v, const float* p) noexcept { std::memcpy(&v, p, sizeof v); }
+
+[[gnu::always_inline]] inline void fold_lanes(double& sum, const Eight& acc) noexcept {
+  for (int j = 0; j < kLanes; ++j) sum += acc[j];
+}
+
 JALI_WIDE_VECTOR_CLONES double lane_sum(const float* xs, int lo, int hi) noexcept {
   double sum = 0.0;
   int i = lo;
+  for (; i + kBlocksTogether * kFold <= hi; i += kBlocksTogether * kFold) {
+    const float *x0 = xs + i, *x1 = x0 + kFold, *x2 = x1 + kFold, *x3 = x2 + kFold;
+    Eight a0 = {}, a1 = {}, a2 = {}, a3 = {};
+    for (int k = 0; k < kFold; k += kLanes) {
+      Eight v0, v1, v2, v3;
+      load_eight(v0, x0 + k);
+      load_eight(v1, x1 + k);
+      load_eight(v2, x2 + k);
+      load_eight(v3, x3 + k);
+      a0 += v0;
+      a1 += v1;
+      a2 += v2;
+      a3 += v3;
+    }
+    fold_lanes(sum, a0);
+    fold_lanes(sum, a1);
+    fold_lanes(sum, a2);
+    fold_lanes(sum, a3);
+  }
   while (i < hi) {
     const int stop = std::min(hi, i + kFold);
     float acc[kLanes] = {};
@@ -29,10 +63,38 @@ JALI_WIDE_VECTOR_CLONES double lane_sum(const float* xs, int lo, int hi) noexcep
   return sum;
 }
 
-// sum of w (x - m)^2 over [lo, hi)
+// sum of w (x - m)^2 over [lo, hi), each term as (w d) d with d = x - m
 JALI_WIDE_VECTOR_CLONES double lane_weighted_squares(const float* xs, const float* ws, float m, int lo, int hi) noexcept {
   double sum = 0.0;
   int i = lo;
+  for (; i + kBlocksTogether * kFold <= hi; i += kBlocksTogether * kFold) {
+    const float *x0 = xs + i, *x1 = x0 + kFold, *x2 = x1 + kFold, *x3 = x2 + kFold;
+    const float *w0 = ws + i, *w1 = w0 + kFold, *w2 = w1 + kFold, *w3 = w2 + kFold;
+    Eight a0 = {}, a1 = {}, a2 = {}, a3 = {};
+    for (int k = 0; k < kFold; k += kLanes) {
+      Eight x, w, d;
+      load_eight(x, x0 + k);
+      load_eight(w, w0 + k);
+      d = x - m;
+      a0 += w * d * d;
+      load_eight(x, x1 + k);
+      load_eight(w, w1 + k);
+      d = x - m;
+      a1 += w * d * d;
+      load_eight(x, x2 + k);
+      load_eight(w, w2 + k);
+      d = x - m;
+      a2 += w * d * d;
+      load_eight(x, x3 + k);
+      load_eight(w, w3 + k);
+      d = x - m;
+      a3 += w * d * d;
+    }
+    fold_lanes(sum, a0);
+    fold_lanes(sum, a1);
+    fold_lanes(sum, a2);
+    fold_lanes(sum, a3);
+  }
   while (i < hi) {
     const int stop = std::min(hi, i + kFold);
     float acc[kLanes] = {};
