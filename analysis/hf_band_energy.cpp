@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
+
+#include "lanes.h"
 
 namespace jali::analysis {
 
@@ -45,15 +48,42 @@ HfBandEnergy::HfBandEnergy(double sample_rate, int length, int taper, double low
   power_.assign(gain_.size(), 0.0f);
 }
 
+namespace {
+
+// True when every one of the n samples is zero (+0 or -0), eight at a time (n % 8 == 0 is
+// not required: the rest goes one by one).
+JALI_WIDE_VECTOR_CLONES bool all_zero(const float* x, std::size_t n) noexcept {
+  using Eight = float __attribute__((vector_size(32)));
+  using EightMask = int __attribute__((vector_size(32)));
+  EightMask any = {};
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    Eight v;
+    std::memcpy(&v, x + i, sizeof v);
+    any |= v != 0.0f;
+  }
+  bool zero = true;
+  for (int j = 0; j < 8; ++j) zero = zero && any[j] == 0;
+  for (; i < n; ++i) zero = zero && x[i] == 0.0f;
+  return zero;
+}
+
+// frame[i] = x[i] * window[i] for i < n (separate arrays: vectorised).
+JALI_WIDE_VECTOR_CLONES void apply_taper(const float* __restrict x, const float* __restrict window, float* __restrict frame,
+                                         std::size_t n) noexcept {
+  for (std::size_t i = 0; i < n; ++i) frame[i] = x[i] * window[i];
+}
+
+}  // namespace
+
 double HfBandEnergy::energy(std::span<const float> x) noexcept {
   const std::size_t n = window_.size(), t = static_cast<std::size_t>(taper_);
-  const bool silent = std::all_of(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n), [](float v) { return v == 0.0f; });
-  if (silent) return 0.0;  // digital silence (stop closures, padding): no FFT needed
+  if (all_zero(x.data(), n)) return 0.0;  // digital silence (stop closures, padding): no FFT needed
   // The window is 1 between the tapers: only the tapers need multiplying.
-  for (std::size_t i = 0; i < t; ++i) frame_[i] = x[i] * window_[i];
+  apply_taper(x.data(), window_.data(), frame_.data(), t);
   std::copy(x.begin() + static_cast<std::ptrdiff_t>(t), x.begin() + static_cast<std::ptrdiff_t>(n - t),
             frame_.begin() + static_cast<std::ptrdiff_t>(t));
-  for (std::size_t i = n - t; i < n; ++i) frame_[i] = x[i] * window_[i];
+  apply_taper(x.data() + (n - t), window_.data() + (n - t), frame_.data() + (n - t), t);
   // Only the bins where the band mask is non-zero contribute.
   if (last_bin_ < first_bin_) return 0.0;
   fft_.power_spectrum(frame_, power_, first_bin_, last_bin_);

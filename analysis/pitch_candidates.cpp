@@ -52,8 +52,30 @@ JALI_WIDE_VECTOR_CLONES void prepare_frame(const float* x, int mean_lo, int mean
   }
   for (; j < n; ++j) frame[j] = static_cast<float>((xs[j] - mean) * window[j]);
 
-  double local_peak = 0.0, raw_peak = 0.0;
-  for (j = p0; j <= p1; ++j) {
+  // The peaks four at a time: a maximum is exact and the values are finite and >= +0
+  // (sign bits cleared), so the order of the comparisons does not change it.
+  using Bits = long long __attribute__((vector_size(32)));
+  const Bits magnitude_bits = {~(1LL << 63), ~(1LL << 63), ~(1LL << 63), ~(1LL << 63)};
+  const auto clear_sign = [&](Doubles& v) {  // by reference: see load_doubles
+    Bits b;
+    std::memcpy(&b, &v, sizeof b);
+    b &= magnitude_bits;
+    std::memcpy(&v, &b, sizeof v);
+  };
+  Doubles local4 = {}, raw4 = {};
+  for (j = p0; j + 4 <= p1 + 1; j += 4) {
+    Doubles f, v;
+    load_doubles(f, frame + j);
+    load_doubles(v, xs + j);
+    v -= mean;
+    clear_sign(f);
+    clear_sign(v);
+    local4 = local4 < f ? f : local4;
+    raw4 = raw4 < v ? v : raw4;
+  }
+  double local_peak = std::max(std::max(local4[0], local4[1]), std::max(local4[2], local4[3]));
+  double raw_peak = std::max(std::max(raw4[0], raw4[1]), std::max(raw4[2], raw4[3]));
+  for (; j <= p1; ++j) {
     local_peak = std::max(local_peak, static_cast<double>(std::fabs(frame[j])));
     raw_peak = std::max(raw_peak, std::fabs(xs[j] - mean));
   }
