@@ -84,6 +84,30 @@ JALI_WIDE_VECTOR_CLONES void prepare_frame(const float* x, int mean_lo, int mean
   raw_peak_out = raw_peak;
 }
 
+// r[B + i] = r[B - i] = ac[i] / ac0 / window_r[i] (as ac[i] * inverse_ac0 * inverse_window_r[i])
+// for i in 1..B, r[B] = 1: four lags at a time, each by the same two products.
+JALI_WIDE_VECTOR_CLONES void normalise_lags(const float* ac, double inverse_ac0, const double* inverse_window_r, int B,
+                                            double* r) noexcept {
+  r[B] = 1.0;
+  int i = 1;
+  for (; i + 4 <= B + 1; i += 4) {
+    Doubles a, w;
+    load_doubles(a, ac + i);
+    std::memcpy(&w, inverse_window_r + i, sizeof w);
+    const Doubles v = a * inverse_ac0 * w;
+    std::memcpy(r + B + i, &v, sizeof v);
+    r[B - i] = v[0];
+    r[B - i - 1] = v[1];
+    r[B - i - 2] = v[2];
+    r[B - i - 3] = v[3];
+  }
+  for (; i <= B; ++i) {
+    const double v = ac[i] * inverse_ac0 * inverse_window_r[i];
+    r[B + i] = v;
+    r[B - i] = v;
+  }
+}
+
 }  // namespace
 
 PitchCandidateAnalyzer::PitchCandidateAnalyzer(double rate_hz, double floor_hz, double ceiling_hz,
@@ -176,12 +200,7 @@ void PitchCandidateAnalyzer::analyse(std::span<const float> x, PitchCandidates& 
   if (!(ac0 > 0.0)) return;
   const int B = brent_ixmax_;
   const double inverse_ac0 = 1.0 / ac0;
-  r_[static_cast<std::size_t>(B)] = 1.0;
-  for (int i = 1; i <= B; ++i) {
-    const double v = frame_[static_cast<std::size_t>(i)] * inverse_ac0 * inverse_window_r_[static_cast<std::size_t>(i)];
-    r_[static_cast<std::size_t>(B + i)] = v;
-    r_[static_cast<std::size_t>(B - i)] = v;
-  }
+  normalise_lags(frame_.data(), inverse_ac0, inverse_window_r_.data(), B, r_.data());
   auto r = [&](int lag) { return r_[static_cast<std::size_t>(B + lag)]; };
   const std::span<const double> rs(r_);
 
