@@ -81,35 +81,45 @@ const WindowTable& kWarmWindowTable = window_table();
 
 using Doubles = double __attribute__((vector_size(32)));
 
-// One half of the sum: sum over n < depth of y(first + dir n) * s_n (1 + cos(a + n step)) / (a + n pi),
-// s_n = half_sin (-1)^n, a = phase of the first term.
-[[gnu::always_inline]] inline double table_half_sum(std::span<const double> y, long first, int dir, long depth,
-                                                    double a, double half_sin, double window_depth) noexcept {
+// Both halves of the sum, each: sum over n < depth of y(first + dir n) * s_n (1 + cos(a + n step)) / (a + n pi),
+// s_n = half_sin (-1)^n, a = phase of the first term (left: dir -1 from midleft, right: dir +1
+// from midright). The halves run in one loop: two independent addition chains overlap, and
+// each half adds its terms in the same order as alone, so the result is the same.
+[[gnu::always_inline]] inline double table_sum(std::span<const double> y, long midleft, long midright, long depth,
+                                               double a_left, double a_right, double half_sin,
+                                               double window_depth) noexcept {
   const WindowTable& t = window_table();
   const double* cn = t.cos_n[depth];
   const double* sn = t.sin_n[depth];
-  const double ca = std::cos(a / window_depth), sa = std::sin(a / window_depth);
+  const double cl = std::cos(a_left / window_depth), sl = std::sin(a_left / window_depth);
+  const double cr = std::cos(a_right / window_depth), sr = std::sin(a_right / window_depth);
   const double pi = std::numbers::pi;
   const Doubles sign = {half_sin, -half_sin, half_sin, -half_sin};
   const Doubles offsets = {0.0, pi, 2.0 * pi, 3.0 * pi};
-  Doubles sum = {};
+  Doubles left = {}, right = {};
   long n = 0;
   for (; n + 4 <= depth; n += 4) {
-    const long i = first + dir * n;
-    const Doubles yv = {at(y, i), at(y, i + dir), at(y, i + 2 * dir), at(y, i + 3 * dir)};
+    const long il = midleft - n, ir = midright + n;
+    const Doubles yl = {at(y, il), at(y, il - 1), at(y, il - 2), at(y, il - 3)};
+    const Doubles yr = {at(y, ir), at(y, ir + 1), at(y, ir + 2), at(y, ir + 3)};
     Doubles c, s;
     std::memcpy(&c, cn + n, sizeof c);
     std::memcpy(&s, sn + n, sizeof s);
-    const Doubles phase = (a + static_cast<double>(n) * pi) + offsets;
-    sum += yv * (sign / phase * (1.0 + (ca * c - sa * s)));
+    const Doubles phase_l = (a_left + static_cast<double>(n) * pi) + offsets;
+    const Doubles phase_r = (a_right + static_cast<double>(n) * pi) + offsets;
+    left += yl * (sign / phase_l * (1.0 + (cl * c - sl * s)));
+    right += yr * (sign / phase_r * (1.0 + (cr * c - sr * s)));
   }
-  double total = (sum[0] + sum[1]) + (sum[2] + sum[3]);
+  double total_l = (left[0] + left[1]) + (left[2] + left[3]);
+  double total_r = (right[0] + right[1]) + (right[2] + right[3]);
   for (; n < depth; ++n) {
     const double sign_n = (n % 2 == 0) ? half_sin : -half_sin;
-    const double phase = a + static_cast<double>(n) * pi;
-    total += at(y, first + dir * n) * (sign_n / phase * (1.0 + (ca * cn[n] - sa * sn[n])));
+    const double phase_l = a_left + static_cast<double>(n) * pi;
+    const double phase_r = a_right + static_cast<double>(n) * pi;
+    total_l += at(y, midleft - n) * (sign_n / phase_l * (1.0 + (cl * cn[n] - sl * sn[n])));
+    total_r += at(y, midright + n) * (sign_n / phase_r * (1.0 + (cr * cn[n] - sr * sn[n])));
   }
-  return total;
+  return total_l + total_r;
 }
 
 }  // namespace
@@ -145,8 +155,7 @@ JALI_WIDE_VECTOR_CLONES double interpolate_sinc(std::span<const double> y, doubl
   }
   const double half_sin = 0.5 * std::sin(pi * (x - midleft));
   if (depth <= WindowTable::kMaxDepth)
-    return table_half_sum(y, midleft, -1, depth, pi * (x - midleft), half_sin, window_depth) +
-           table_half_sum(y, midright, +1, depth, pi * (midright - x), half_sin, window_depth);
+    return table_sum(y, midleft, midright, depth, pi * (x - midleft), pi * (midright - x), half_sin, window_depth);
   // The two halves advance together: two independent recurrences keep the pipeline busy.
   HalfSum left(midleft, pi * (x - midleft), half_sin, window_depth);
   HalfSum right(midright, pi * (midright - x), half_sin, window_depth);
