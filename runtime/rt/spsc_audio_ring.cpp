@@ -44,8 +44,10 @@ bool SpscAudioRing::try_push(std::span<const float> mono, std::uint64_t first_sa
   if (n == 0) return true;
   const std::uint64_t head = head_.load(std::memory_order_relaxed);
   const std::uint64_t wpos = write_pos_.load(std::memory_order_relaxed);
-  const bool headers_full = head - tail_.load(std::memory_order_acquire) > header_mask_;
+  // Samples' room first, then headers: pop() frees the header before the samples, so the tail
+  // seen here is at least as new as the read position.
   const std::uint64_t used = wpos - read_pos_.load(std::memory_order_acquire);
+  const bool headers_full = head - tail_.load(std::memory_order_acquire) > header_mask_;
   if (headers_full || n > capacity_frames() - used) {
     dropped_blocks_.fetch_add(1, std::memory_order_relaxed);
     dropped_frames_.fetch_add(n, std::memory_order_relaxed);
@@ -77,13 +79,17 @@ AudioChunk SpscAudioRing::pop(std::span<float> out) noexcept {
   if (first_part < k) std::memcpy(out.data() + first_part, &samples_[0], (k - first_part) * sizeof(float));
 
   AudioChunk chunk{k, h.first_sample + front_offset_, h.arrival_ns, k == left};
-  read_pos_.store(from + k, std::memory_order_release);
+  // The header is released before the samples: a producer that sees the samples' room (read_pos_,
+  // what readable_frames() reports) then also sees the header free, so a push that a room check
+  // allowed is never refused for want of a header. (The other order let one slip through under
+  // ThreadSanitizer's scheduling.)
   if (chunk.block_end) {
     front_offset_ = 0;
     tail_.store(tail + 1, std::memory_order_release);
   } else {
     front_offset_ += static_cast<std::uint32_t>(k);
   }
+  read_pos_.store(from + k, std::memory_order_release);
   return chunk;
 }
 
@@ -91,7 +97,7 @@ std::size_t SpscAudioRing::readable_frames() const noexcept {
   // write_pos_ is stored before head_ is released, so this may count a block whose header is
   // not yet visible: an estimate for scheduling, pop() is the truth.
   return static_cast<std::size_t>(write_pos_.load(std::memory_order_acquire) -
-                                  read_pos_.load(std::memory_order_relaxed));
+                                  read_pos_.load(std::memory_order_acquire));
 }
 
 AudioRingStats SpscAudioRing::stats() const noexcept {
