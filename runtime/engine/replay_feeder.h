@@ -95,7 +95,7 @@ class ReplayFeeder {
 
   std::vector<Cursor> cursors_;
   ReplayConfig config_;
-  Wakeup consumed_;  // rung by the workers when they consume this feeder's audio
+  Wakeup consumed_{256};  // rung by the workers when they consume this feeder's audio (short spin: it shares a core with the sink)
   std::atomic<bool> abort_{false};
   std::atomic<bool> done_{false};
   std::string scheduling_ = "normal";
