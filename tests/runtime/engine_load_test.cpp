@@ -33,7 +33,7 @@ struct LoadResult {
   std::uint64_t invalid = 0;
   std::uint64_t breaks = 0;
   std::string scheduling;
-  // The platform, measured alongside (real time only): stalls of a real-time probe thread.
+  // The platform, measured alongside: stalls of a real-time probe thread.
   std::uint64_t stalls = 0;
   double stall_max_ms = 0.0;
   std::uint64_t explained_misses = 0;  // misses whose window overlaps a stall
@@ -70,7 +70,7 @@ LoadResult run_load(const Utterance& u, int streams, int workers, bool realtime,
   rt::PlatformStallProbe probe(pc);
   LoadResult r;
   const auto t0 = std::chrono::steady_clock::now();
-  if (realtime) probe.start();
+  probe.start();
   e.start();
   feeder.start();
   while (static_cast<double>(e.stats().total().frames) < warm_fraction * expected_frames && !feeder.done())
