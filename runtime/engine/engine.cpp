@@ -91,6 +91,7 @@ void Engine::apply_priority() {
   if (!refused.empty()) {
     // All or nothing: a worker at FIFO next to a sink at normal priority could starve the sink.
     for (auto& worker : impl_->workers) worker->set_fifo_priority(0);
+    for (auto& r : impl_->runners) r->set_fifo_priority(0);
     impl_->scheduling = "normal (" + refused + ")";
     return;
   }

@@ -165,3 +165,29 @@ TEST_CASE("real-time replay on a feeder tick, with real-time workers, gives the 
   CHECK(total.audio_blocks_dropped == 0);
   CHECK(total.frames_dropped == 0);
 }
+
+TEST_CASE("a real-time priority the system refuses leaves every engine thread at normal priority, and says why",
+          "[engine][scheduling]") {
+  // 150 is outside SCHED_FIFO's 1..99: refused like a missing permission would be.
+  engine::EngineConfig ec;
+  ec.realtime_priority = 150;
+  sinks::MemorySink sink;
+  engine::Engine e(ec);
+  engine::StreamConfig sc;
+  sc.pipeline.sample_rate = 16000;
+  sc.pipeline.latency = 0.02;
+  e.add_stream(sc);
+  e.add_sink(sink);
+  e.start();
+  CHECK(e.scheduling().rfind("normal (", 0) == 0);
+  CHECK(e.scheduling().find("1..99") != std::string::npos);
+  e.input(0).end_of_input(0);
+  CHECK(e.wait_finished(std::chrono::seconds(10)));
+  e.stop();
+  CHECK(sink.closed());
+
+  engine::EngineConfig normal;
+  engine::Engine plain(normal);
+  plain.start();
+  CHECK(plain.scheduling() == "normal");
+}
