@@ -69,61 +69,25 @@ JALI_WIDE_VECTOR_CLONES void FirDecimator::apply(std::span<const float> x, int c
     for (std::size_t t = n - n % 8; t < n; ++t) tail += h_[t] * xk[t];
     return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7])) + tail;
   };
+  // K outputs whose inputs start D samples apart, each in its own accumulator.
+  const auto block = [&]<int K>(int o) __attribute__((always_inline)) {
+    const float* x0 = x.data() + static_cast<std::size_t>(o) * D;
+    Eight a[K] = {};
+    for (std::size_t i = 0; i + 8 <= n; i += 8) {
+      Eight h;
+      load8(h, h_.data() + i);
+#pragma GCC unroll 8
+      for (int k = 0; k < K; ++k) {
+        Eight v;
+        load8(v, x0 + static_cast<std::size_t>(k) * D + i);
+        a[k] += h * v;
+      }
+    }
+    for (int k = 0; k < K; ++k) out[o + k] = finish(a[k], x0 + static_cast<std::size_t>(k) * D);
+  };
   int o = 0;
-  for (; o + 8 <= count; o += 8) {
-    const float* x0 = x.data() + static_cast<std::size_t>(o) * D;
-    const float *x1 = x0 + D, *x2 = x1 + D, *x3 = x2 + D, *x4 = x3 + D, *x5 = x4 + D, *x6 = x5 + D, *x7 = x6 + D;
-    Eight a0 = {}, a1 = {}, a2 = {}, a3 = {}, a4 = {}, a5 = {}, a6 = {}, a7 = {};
-    for (std::size_t i = 0; i + 8 <= n; i += 8) {
-      Eight h, v;
-      load8(h, h_.data() + i);
-      load8(v, x0 + i);
-      a0 += h * v;
-      load8(v, x1 + i);
-      a1 += h * v;
-      load8(v, x2 + i);
-      a2 += h * v;
-      load8(v, x3 + i);
-      a3 += h * v;
-      load8(v, x4 + i);
-      a4 += h * v;
-      load8(v, x5 + i);
-      a5 += h * v;
-      load8(v, x6 + i);
-      a6 += h * v;
-      load8(v, x7 + i);
-      a7 += h * v;
-    }
-    out[o] = finish(a0, x0);
-    out[o + 1] = finish(a1, x1);
-    out[o + 2] = finish(a2, x2);
-    out[o + 3] = finish(a3, x3);
-    out[o + 4] = finish(a4, x4);
-    out[o + 5] = finish(a5, x5);
-    out[o + 6] = finish(a6, x6);
-    out[o + 7] = finish(a7, x7);
-  }
-  for (; o + 4 <= count; o += 4) {
-    const float* x0 = x.data() + static_cast<std::size_t>(o) * D;
-    const float *x1 = x0 + D, *x2 = x1 + D, *x3 = x2 + D;
-    Eight a0 = {}, a1 = {}, a2 = {}, a3 = {};
-    for (std::size_t i = 0; i + 8 <= n; i += 8) {
-      Eight h, v0, v1, v2, v3;
-      load8(h, h_.data() + i);
-      load8(v0, x0 + i);
-      load8(v1, x1 + i);
-      load8(v2, x2 + i);
-      load8(v3, x3 + i);
-      a0 += h * v0;
-      a1 += h * v1;
-      a2 += h * v2;
-      a3 += h * v3;
-    }
-    out[o] = finish(a0, x0);
-    out[o + 1] = finish(a1, x1);
-    out[o + 2] = finish(a2, x2);
-    out[o + 3] = finish(a3, x3);
-  }
+  for (; o + 8 <= count; o += 8) block.template operator()<8>(o);
+  for (; o + 4 <= count; o += 4) block.template operator()<4>(o);
   for (; o < count; ++o) out[o] = apply(x.subspan(static_cast<std::size_t>(o) * D, n));
 }
 
