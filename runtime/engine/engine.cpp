@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "runtime/engine/worker.h"
+#include "runtime/rt/thread_priority.h"
 #include "runtime/sinks/sink_runner.h"
 
 namespace jali::engine {
@@ -92,10 +93,10 @@ void Engine::apply_priority() {
     // All or nothing: a worker at FIFO next to a sink at normal priority could starve the sink.
     for (auto& worker : impl_->workers) worker->set_fifo_priority(0);
     for (auto& r : impl_->runners) r->set_fifo_priority(0);
-    impl_->scheduling = "normal (" + refused + ")";
+    impl_->scheduling = rt::scheduling_text(p, refused);
     return;
   }
-  impl_->scheduling = "SCHED_FIFO " + std::to_string(p) + " (workers), " + std::to_string(sink_priority) + " (sinks)";
+  impl_->scheduling = rt::scheduling_text(p, "") + " (workers), " + std::to_string(sink_priority) + " (sinks)";
 }
 
 const std::string& Engine::scheduling() const noexcept { return impl_->scheduling; }

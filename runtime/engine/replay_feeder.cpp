@@ -52,7 +52,7 @@ void ReplayFeeder::start() {
   thread_ = std::thread([this] { run(); });
   if (config_.realtime_priority > 0) {
     const std::string refused = rt::set_fifo_priority(thread_, config_.realtime_priority);
-    scheduling_ = refused.empty() ? "SCHED_FIFO " + std::to_string(config_.realtime_priority) : "normal (" + refused + ")";
+    scheduling_ = rt::scheduling_text(config_.realtime_priority, refused);
   }
 }
 

@@ -50,7 +50,7 @@ void PlatformStallProbe::start() {
     cpus_.push_back(std::move(p));
   }
   if (config_.realtime_priority > 0)
-    scheduling_ = refused.empty() ? "SCHED_FIFO " + std::to_string(config_.realtime_priority) : "normal (" + refused + ")";
+    scheduling_ = scheduling_text(config_.realtime_priority, refused);
 }
 
 void PlatformStallProbe::run(PerCpu& p) noexcept {

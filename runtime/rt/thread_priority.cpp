@@ -16,4 +16,8 @@ std::string set_fifo_priority(std::thread& thread, int priority) {
   return {};
 }
 
+std::string scheduling_text(int priority, const std::string& refused) {
+  return refused.empty() ? "SCHED_FIFO " + std::to_string(priority) : "normal (" + refused + ")";
+}
+
 }  // namespace jali::rt

@@ -15,4 +15,8 @@ namespace jali::rt {
 // the thread then keeps running at normal priority.
 std::string set_fifo_priority(std::thread& thread, int priority);
 
+// How a thread asked for `priority` ended up: "SCHED_FIFO N", or "normal (why)" when `refused`
+// (set_fifo_priority's answer) is not empty.
+std::string scheduling_text(int priority, const std::string& refused);
+
 }  // namespace jali::rt
