@@ -42,7 +42,19 @@ ReplayFeeder::ReplayFeeder(std::vector<ReplayStream> streams, ReplayConfig confi
     }
     cursors_.push_back(std::move(c));
   }
-  for (auto& c : cursors_) c.stream.input->set_consumption_listener(&consumed_);
+  // As fast as possible the feeder sleeps while every stream is far enough ahead; the worker
+  // wakes it once a stream has drained to half of that (then it refills in one burst).
+  if (!config.realtime)
+    for (auto& c : cursors_) {
+      const std::uint64_t ahead = ahead_limit(c);
+      c.stream.input->set_consumption_listener(&consumed_, std::min(ahead - config.block_frames, ahead / 2));
+    }
+}
+
+// Unconsumed audio a stream may have as fast as possible (at least one block).
+std::uint64_t ReplayFeeder::ahead_limit(const Cursor& c) const noexcept {
+  const auto limit = static_cast<std::uint64_t>(config_.max_ahead_seconds * c.stream.input->sample_rate());
+  return std::max<std::uint64_t>(limit, config_.block_frames);
 }
 
 ReplayFeeder::~ReplayFeeder() { stop(); }
@@ -143,9 +155,7 @@ void ReplayFeeder::run_as_fast_as_possible() noexcept {
     bool progressed = false;
     for (Cursor& c : cursors_) {
       if (c.ended) continue;
-      const auto limit = static_cast<std::uint64_t>(config_.max_ahead_seconds * c.stream.input->sample_rate());
-      if (c.stream.input->in_flight_frames() + config_.block_frames > std::max<std::uint64_t>(limit, config_.block_frames))
-        continue;
+      if (c.stream.input->in_flight_frames() + config_.block_frames > ahead_limit(c)) continue;
       progressed = true;
       if (!push_block(c, rt::steady_now_ns())) --open;
     }

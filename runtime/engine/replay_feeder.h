@@ -90,6 +90,7 @@ class ReplayFeeder {
   void run() noexcept;
   bool push_block(Cursor& c, std::int64_t now_ns) noexcept;  // false: stream ended
   std::int64_t next_due(const Cursor& c, std::int64_t start_ns) const noexcept;
+  std::uint64_t ahead_limit(const Cursor& c) const noexcept;
   void run_realtime() noexcept;
   void run_as_fast_as_possible() noexcept;
 

@@ -59,8 +59,11 @@ class StreamInput {
 
   // Any thread: samples pushed that the worker has not consumed yet.
   std::uint64_t in_flight_frames() const noexcept;
-  // Rung by the worker whenever it consumed some of this stream's audio (nullptr: none).
-  void set_consumption_listener(Wakeup* listener) noexcept {
+  // Rung by the worker when it consumed some of this stream's audio and no more than
+  // `low_water_frames` remain in flight (nullptr: none; default: after every consumption).
+  void set_consumption_listener(Wakeup* listener,
+                                std::uint64_t low_water_frames = UINT64_MAX) noexcept {
+    listener_low_water_.store(low_water_frames, std::memory_order_relaxed);
     listener_.store(listener, std::memory_order_release);
   }
 
@@ -79,6 +82,7 @@ class StreamInput {
   ReadyStreams& inbox_;
   std::uint32_t slot_;  // in inbox_
   std::atomic<Wakeup*> listener_{nullptr};
+  std::atomic<std::uint64_t> listener_low_water_{UINT64_MAX};
   std::atomic<std::uint64_t> consumed_frames_{0};  // worker-written
   std::atomic<bool> ended_{false};
   std::atomic<std::int64_t> end_ns_{0};

@@ -226,7 +226,7 @@ void Worker::emit(EngineStream& s) noexcept {
       for (sinks::SinkRunner* sink : sinks_)
         if (!sink->try_push(index_, f)) ++dropped;
     }
-    for (sinks::SinkRunner* sink : sinks_) sink->notify();
+    frames_unannounced_ = true;
     auto& c = s.counters;
     c.frames.store(c.frames.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
     c.deadline_misses.store(c.deadline_misses.load(std::memory_order_relaxed) + misses,
@@ -247,11 +247,17 @@ void Worker::service(EngineStream& s) noexcept {
   take_controls(s);
   take_phonemes(s);
   release_due(s, false);
-  bool consumed = false;
-  for (;;) {
+  // Take what was in flight when the service began (all of it once the input ended): a producer
+  // refilling meanwhile cannot keep the worker on one stream; what it adds has marked the
+  // stream again for the next pass.
+  const std::uint64_t budget = ended ? UINT64_MAX : s.input.in_flight_frames();
+  Wakeup* const listener = s.input.listener_.load(std::memory_order_acquire);
+  const std::uint64_t low_water = s.input.listener_low_water_.load(std::memory_order_relaxed);
+  bool listener_rung = false;
+  for (std::uint64_t taken = 0; taken < budget;) {
     const rt::AudioChunk chunk = s.input.ring_.pop(audio_scratch_);
     if (chunk.frames == 0) break;
-    consumed = true;
+    taken += chunk.frames;
     // Phonemes queued before this chunk was pushed are visible now (the ring's acquire): take
     // them first, so a replayed phoneme is never late because of thread timing. Controls sent
     // meanwhile apply from here on (between two frames).
@@ -264,12 +270,25 @@ void Worker::service(EngineStream& s) noexcept {
       feed_audio(s, std::span<const float>(audio_scratch_.data() + update.skip_frames,
                                            chunk.frames - update.skip_frames));
     s.input.consumed_frames_.fetch_add(chunk.frames, std::memory_order_release);
-  }
-  if (consumed) {
-    if (Wakeup* listener = s.input.listener_.load(std::memory_order_acquire)) listener->ring();
+    // A waiting producer hears once, when the stream is down to its low-water mark: it refills
+    // while the rest is analysed, in one burst, not one wake-up (a system call each side) per block.
+    if (listener != nullptr && !listener_rung && s.input.in_flight_frames() <= low_water) {
+      listener->ring();
+      listener_rung = true;
+    }
   }
   if (ended) finish(s, s.input.end_ns_.load(std::memory_order_relaxed));
   publish_counters(s);
+  announce_frames();
+}
+
+// One doorbell per serviced stream, not per frame: a sink thread that went to sleep between
+// frames costs a futex wake each time (several microseconds in a VM), which as fast as possible
+// was a fifth of the worker's time. In real time a service releases about one frame anyway.
+void Worker::announce_frames() noexcept {
+  if (!frames_unannounced_) return;
+  frames_unannounced_ = false;
+  for (sinks::SinkRunner* sink : sinks_) sink->notify();
 }
 
 void Worker::finish(EngineStream& s, std::int64_t arrival_ns) noexcept {
@@ -283,6 +302,7 @@ void Worker::finish(EngineStream& s, std::int64_t arrival_ns) noexcept {
   s.finished = true;
   publish_counters(s);
   s.counters.finished.store(true, std::memory_order_release);
+  announce_frames();
   if (Wakeup* listener = s.input.listener_.load(std::memory_order_acquire)) listener->ring();
   finished_signal_.ring();
 }

@@ -109,6 +109,7 @@ class Worker {
   void feed_gap(EngineStream& s, std::uint64_t samples) noexcept;
   std::uint64_t next_cut(const EngineStream& s, std::uint64_t want) const noexcept;
   void emit(EngineStream& s) noexcept;
+  void announce_frames() noexcept;  // rings the sinks if emit() queued frames since the last time
   void finish(EngineStream& s, std::int64_t arrival_ns) noexcept;
   void publish_counters(EngineStream& s) noexcept;
 
@@ -120,6 +121,7 @@ class Worker {
   std::vector<rt::MissWindow> misses_;  // reserved kMissLog
   ReadyStreams& inbox_;
   Wakeup& finished_signal_;
+  bool frames_unannounced_ = false;  // emit() queued frames no sink has been rung for
   std::atomic<bool> stopping_{false};
   std::thread thread_;
 };
