@@ -44,6 +44,9 @@ nlohmann::json to_json(const BenchResult& r) {
   j["peak_rss_mb"] = r.peak_rss_mb;
   j["memory_per_stream_kb"] = r.memory_per_stream_kb;
   j["scheduling"] = r.scheduling;
+  j["worker_load"] = {{"busy_seconds", r.worker_busy_seconds}, {"cpu_seconds", r.worker_cpu_seconds},
+                      {"passes", r.worker_passes},
+                      {"cpu_ms_per_stream_second", r.audio_seconds > 0 ? 1e3 * r.worker_cpu_seconds / r.audio_seconds : 0.0}};
   j["platform"] = {{"stalls", r.platform_stalls}, {"max_late_ms", r.platform_max_late_ms},
                    {"explained_misses", r.explained_misses},
                    {"engine_misses", r.deadline_misses - r.explained_misses}};
@@ -85,6 +88,11 @@ std::string format_table(const BenchResult& r) {
            r.wall_seconds, r.cpu_percent, r.realtime_factor);
   o += s.realtime ? " (paced: not a throughput figure)\n"
                   : fmt("; %.1fx per CPU second (all threads)\n", r.cpu_realtime_factor);
+  if (r.audio_seconds > 0)
+    o += fmt("  workers: CPU %.3f ms per stream-second, %.0f %% of it servicing streams; %.0f wake-ups\n",
+             1e3 * r.worker_cpu_seconds / r.audio_seconds,
+             r.worker_cpu_seconds > 0 ? 100.0 * r.worker_busy_seconds / r.worker_cpu_seconds : 0.0,
+             static_cast<double>(r.worker_passes));
   o += fmt("  peak RSS %.1f MB, %.1f kB per stream\n", r.peak_rss_mb, r.memory_per_stream_kb);
   return o;
 }

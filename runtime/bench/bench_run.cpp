@@ -212,6 +212,11 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   r.platform_max_late_ms = static_cast<double>(probe.max_late_ns()) * 1e-6;
   const std::vector<rt::MissWindow> misses = engine.miss_windows();
   r.explained_misses = rt::explained_by_stalls(misses, probe.stalls());
+  for (const engine::WorkerLoad& w : engine.worker_loads()) {
+    r.worker_busy_seconds += static_cast<double>(w.busy_ns) * 1e-9;
+    r.worker_cpu_seconds += static_cast<double>(w.cpu_ns) * 1e-9;
+    r.worker_passes += w.passes;
+  }
   r.wall_seconds = std::chrono::duration<double>(t1 - t0).count();
   r.cpu_seconds = cpu_seconds_now() - cpu0;
   if (!finished) std::fprintf(stderr, "jali bench: warning: the run did not finish in time; figures cover what ran\n");

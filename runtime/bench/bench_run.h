@@ -72,6 +72,10 @@ struct BenchResult {
   std::uint64_t platform_stalls = 0;
   double platform_max_late_ms = 0.0;
   std::uint64_t explained_misses = 0;
+  // The workers together (Engine::worker_loads): time servicing streams, their CPU time, wakes.
+  double worker_busy_seconds = 0.0;
+  double worker_cpu_seconds = 0.0;
+  std::uint64_t worker_passes = 0;
 };
 
 // The per-frame compute probe: one VoicePipeline on this thread, fed exactly up to each frame's

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "net/time_tag.h"
+#include "runtime/rt/thread_name.h"
 #include "runtime/rt/wall_clock.h"
 
 namespace jali::bench {
@@ -18,7 +19,10 @@ LoopbackReceiver::LoopbackReceiver() {
   const int bytes = 8 << 20;
   ::setsockopt(socket_.fd(), SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes);
   endpoint_ = socket_.local_endpoint();
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    rt::name_this_thread("jali-receiver");
+    run();
+  });
 }
 
 LoopbackReceiver::~LoopbackReceiver() { stop(); }

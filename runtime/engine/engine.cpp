@@ -186,6 +186,12 @@ std::vector<rt::MissWindow> Engine::miss_windows() const {
   return out;
 }
 
+std::vector<WorkerLoad> Engine::worker_loads() const {
+  std::vector<WorkerLoad> out;
+  for (const auto& w : impl_->workers) out.push_back(w->load());
+  return out;
+}
+
 std::vector<std::string> Engine::sink_errors() const {
   std::vector<std::string> errors;
   for (const auto& r : impl_->runners)

@@ -19,6 +19,7 @@
 #include "runtime/engine/stream_config.h"
 #include "runtime/engine/stream_input.h"
 #include "runtime/engine/stream_stats.h"
+#include "runtime/engine/worker_load.h"
 #include "runtime/rt/platform_stall_probe.h"
 #include "runtime/sinks/frame_sink.h"
 
@@ -66,6 +67,8 @@ class Engine {
   // After stop(): the deadline misses the workers kept (Worker::kMissLog each), as windows
   // from audio arrival to emission.
   std::vector<rt::MissWindow> miss_windows() const;
+  // After stop(): each worker's busy time, CPU time and wake count (Worker::load).
+  std::vector<WorkerLoad> worker_loads() const;
   // After stop(): one message per sink that failed (e.g. its file could not be written).
   std::vector<std::string> sink_errors() const;
   // Frames dropped by each sink's queues (index = add_sink order).

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "runtime/rt/realtime_scope.h"
+#include "runtime/rt/thread_name.h"
 #include "runtime/rt/thread_priority.h"
 #include "runtime/rt/wall_clock.h"
 
@@ -61,7 +62,10 @@ ReplayFeeder::~ReplayFeeder() { stop(); }
 
 void ReplayFeeder::start() {
   if (thread_.joinable()) throw std::logic_error("replay: already started");
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    rt::name_this_thread("jali-replay");
+    run();
+  });
   if (config_.realtime_priority > 0) {
     const std::string refused = rt::set_fifo_priority(thread_, config_.realtime_priority);
     scheduling_ = rt::scheduling_text(config_.realtime_priority, refused);

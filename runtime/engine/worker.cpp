@@ -1,11 +1,14 @@
 #include "runtime/engine/worker.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include "runtime/rt/realtime_scope.h"
+#include "runtime/rt/thread_name.h"
 #include "runtime/rt/thread_priority.h"
 #include "runtime/rt/wall_clock.h"
 
@@ -60,7 +63,10 @@ Worker::~Worker() { stop(); }
 
 void Worker::start() {
   if (thread_.joinable()) throw std::logic_error("Worker::start: already running");
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    rt::name_this_thread("jali-work", index_);
+    run();
+  });
 }
 
 std::string Worker::set_fifo_priority(int priority) { return rt::set_fifo_priority(thread_, priority); }
@@ -78,6 +84,7 @@ void Worker::run() noexcept {
     const bool stopping = stopping_.load(std::memory_order_acquire);
     {
       rt::RealtimeScope scope;
+      const std::int64_t begin = rt::steady_now_ns();
       inbox_.take([this](std::uint32_t slot) { service(*streams_[slot]); });
       if (stopping) {
         // Whatever input is still open ends now, with what it has.
@@ -85,8 +92,14 @@ void Worker::run() noexcept {
         for (EngineStream* s : streams_)
           if (!s->finished) finish(*s, now);
       }
+      load_.busy_ns += rt::steady_now_ns() - begin;
+      ++load_.passes;
     }
-    if (stopping) return;
+    if (stopping) {
+      timespec cpu{};
+      if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu) == 0) load_.cpu_ns = cpu.tv_sec * 1'000'000'000LL + cpu.tv_nsec;
+      return;
+    }
   }
 }
 

@@ -24,6 +24,7 @@
 #include "runtime/engine/stream_config.h"
 #include "runtime/engine/stream_input.h"
 #include "runtime/engine/stream_stats.h"
+#include "runtime/engine/worker_load.h"
 #include "runtime/engine/wakeup.h"
 #include "runtime/rt/platform_stall_probe.h"
 #include "runtime/rt/stream_clock.h"
@@ -97,6 +98,9 @@ class Worker {
   const std::vector<rt::MissWindow>& misses() const noexcept { return misses_; }
   // Control thread: services what is queued, finishes every stream still open, joins.
   void stop() noexcept;
+  // After stop(): where the thread's time went. busy = wall time inside service passes; cpu =
+  // the thread's CPU time (busy + waking, spinning and sleeping in the kernel); passes = wakes.
+  WorkerLoad load() const noexcept { return load_; }
 
  private:
   void run() noexcept;
@@ -121,6 +125,7 @@ class Worker {
   std::vector<rt::MissWindow> misses_;  // reserved kMissLog
   ReadyStreams& inbox_;
   Wakeup& finished_signal_;
+  WorkerLoad load_;  // worker-written; read after join
   bool frames_unannounced_ = false;  // emit() queued frames no sink has been rung for
   std::atomic<bool> stopping_{false};
   std::thread thread_;

@@ -9,6 +9,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "runtime/rt/thread_name.h"
 #include "runtime/rt/thread_priority.h"
 #include "runtime/rt/wall_clock.h"
 
@@ -40,7 +41,10 @@ void PlatformStallProbe::start() {
     p->cpu = static_cast<int>(c);
     p->stalls.reserve(config_.max_stalls);
     PerCpu& ref = *p;
-    p->thread = std::thread([this, &ref] { run(ref); });
+    p->thread = std::thread([this, &ref] {
+      rt::name_this_thread("jali-probe");
+      run(ref);
+    });
     cpu_set_t set;
     CPU_ZERO(&set);
     CPU_SET(c, &set);

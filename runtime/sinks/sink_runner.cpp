@@ -3,6 +3,7 @@
 #include <bit>
 
 #include "runtime/engine/wakeup.h"
+#include "runtime/rt/thread_name.h"
 #include "runtime/rt/thread_priority.h"
 
 #include <algorithm>
@@ -60,7 +61,10 @@ SinkRunner::~SinkRunner() { stop(); }
 
 void SinkRunner::start() {
   if (thread_.joinable()) throw std::logic_error("SinkRunner::start: already running");
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    rt::name_this_thread("jali-sink");
+    run();
+  });
 }
 
 std::string SinkRunner::set_fifo_priority(int priority) { return rt::set_fifo_priority(thread_, priority); }

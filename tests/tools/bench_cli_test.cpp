@@ -85,6 +85,17 @@ TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema
   const auto explained = p["explained_misses"].get<std::uint64_t>();
   CHECK(explained <= j["deadline_misses"].get<std::uint64_t>());
   CHECK(p["engine_misses"].get<std::uint64_t>() + explained == j["deadline_misses"].get<std::uint64_t>());
+  // Where the worker's time went: servicing is part of its CPU time (both measured by the
+  // worker itself); in real time every block arrives by itself, so it woke at least once a frame.
+  const json& w = j["worker_load"];
+  REQUIRE(w.is_object());
+  const double busy = w["busy_seconds"].get<double>();
+  const double cpu = w["cpu_seconds"].get<double>();
+  CHECK(busy > 0.0);
+  CHECK(cpu > 0.0);
+  CHECK(cpu < j["wall_seconds"].get<double>());
+  CHECK(w["passes"].get<std::uint64_t>() >= frames);
+  CHECK(w["cpu_ms_per_stream_second"].get<double>() == Approx(1e3 * cpu / j["audio_seconds"].get<double>()));
 }
 
 TEST_CASE("bench: the table, --max with two streams, and --compare against a saved run") {

@@ -1,0 +1,16 @@
+#pragma once
+// Where one engine worker's time went over a run (Worker::load, Engine::worker_loads): the part
+// spent servicing streams against the thread's whole CPU time. The difference is the price of
+// waking up and going back to sleep (futex, context switch, spin), which per stream-second is
+// what separates real-time capacity from the as-fast-as-possible throughput.
+#include <cstdint>
+
+namespace jali::engine {
+
+struct WorkerLoad {
+  std::int64_t busy_ns = 0;  // wall time inside service passes
+  std::int64_t cpu_ns = 0;   // the thread's CPU time (CLOCK_THREAD_CPUTIME_ID at exit)
+  std::uint64_t passes = 0;  // wake-ups that serviced something or stopped
+};
+
+}  // namespace jali::engine
