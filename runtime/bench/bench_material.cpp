@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
+#include <stdexcept>
 
 #include "runtime/input_error.h"
 #include "runtime/sources/phoneme_file.h"
@@ -75,12 +76,35 @@ BenchMaterial load_material(const std::string& audio_path, const std::string& ph
     while (!m.speech.phonemes.empty() && m.speech.phonemes.back().start.seconds >= end) m.speech.phonemes.pop_back();
     if (!m.speech.phonemes.empty() && m.speech.phonemes.back().end.seconds > end) m.speech.phonemes.back().end = MediaTime{end};
   }
+  m.utterance_samples = period_samples;
   m.speech.duration = MediaTime{static_cast<double>(m.clip.samples.size()) / rate};
   m.speech.notation = speech.notation;
   m.source = std::filesystem::path(audio_path).filename().string() + " (" + std::to_string(source_rate) + " Hz" +
              (source_rate != rate ? ", resampled to " + std::to_string(rate) : std::string()) + ") x" +
              std::to_string(copies);
   return m;
+}
+
+PhasedMaterial phase_streams(const BenchMaterial& m, int streams) {
+  const std::size_t period = m.utterance_samples;
+  const double rate = m.clip.sample_rate;
+  if (period == 0 || m.clip.samples.size() < period || streams < 1)
+    throw std::invalid_argument("phase_streams: the material is not a whole tiling");
+  PhasedMaterial out;
+  for (int i = 0; i < streams; ++i) {
+    const auto offset = static_cast<std::size_t>(static_cast<double>(period) * i / streams);
+    out.offsets.push_back(offset);
+    const double shift = static_cast<double>(offset) / rate;
+    std::vector<PhonemeEvent> mine;
+    for (PhonemeEvent p : m.speech.phonemes) {
+      if (p.start.seconds < shift) continue;
+      p.start = MediaTime{p.start.seconds - shift};
+      p.end = MediaTime{p.end.seconds - shift};
+      mine.push_back(p);
+    }
+    out.phonemes.push_back(std::move(mine));
+  }
+  return out;
 }
 
 std::string corpus_dir() {

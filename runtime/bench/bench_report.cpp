@@ -54,7 +54,7 @@ nlohmann::json to_json(const BenchResult& r) {
                    {"profile", s.profile}, {"mode", s.realtime ? "realtime" : "max"},
                    {"deadline_ms", s.deadline_ms}, {"aligner_lag_ms", s.aligner_lag_ms},
                    {"block", s.block}, {"feeder_tick_ms", s.feeder_tick_ms},
-                   {"rt_priority", s.realtime_priority}, {"material", r.material},
+                   {"rt_priority", s.realtime_priority}, {"in_phase", s.in_phase}, {"material", r.material},
                    {"cores", std::thread::hardware_concurrency()}};
   return j;
 }
@@ -64,7 +64,9 @@ std::string format_table(const BenchResult& r) {
   std::string o;
   o += "jali bench: " + std::to_string(s.streams) + " stream(s) on " + std::to_string(s.workers) + " worker(s), " +
        (s.realtime ? "real time" : "as fast as possible (--max)") + ", " + fmt("%.0f Hz, %.0f fps, L %.0f ms, D %.1f ms, ", s.rate, s.fps, s.latency_ms, s.deadline_ms) +
-       "profile " + s.profile + "\n  material: " + r.material + "\n  threads: " + r.scheduling + "\n";
+       "profile " + s.profile + "\n  material: " + r.material +
+       (s.streams > 1 ? (s.in_phase ? ", every stream in step" : ", stream i plays it from i/N of an utterance in") : "") +
+       "\n  threads: " + r.scheduling + "\n";
   o += "                              p50       p90       p99     p99.9       max\n";
   const auto& c = r.compute_us;
   o += fmt("  compute/frame (us)    %9.2f %9.2f %9.2f %9.2f", c.p50, c.p90, c.p99, c.p999) + fmt(" %9.2f\n", c.max);

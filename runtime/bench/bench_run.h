@@ -32,6 +32,9 @@ struct BenchSettings {
   // --find-capacity: a trial passes with zero drops and no deadline miss outside a platform
   // stall (the default: on a shared host the stalls are the neighbours'), or, strict, zero misses.
   bool strict_misses = false;
+  // Every stream plays the material from the same instant (worst case: their load bursts
+  // coincide). Default: stream i plays it from i / N of an utterance in (bench::phase_streams).
+  bool in_phase = false;
   std::string audio;          // empty: the bundled corpus utterance
   std::string phonemes;
 };

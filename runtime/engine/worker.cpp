@@ -86,11 +86,13 @@ void Worker::run() noexcept {
       rt::RealtimeScope scope;
       const std::int64_t begin = rt::steady_now_ns();
       inbox_.take([this](std::uint32_t slot) { service(*streams_[slot]); });
+      announce_frames();
       if (stopping) {
         // Whatever input is still open ends now, with what it has.
         const std::int64_t now = rt::steady_now_ns();
         for (EngineStream* s : streams_)
           if (!s->finished) finish(*s, now);
+        announce_frames();
       }
       load_.busy_ns += rt::steady_now_ns() - begin;
       ++load_.passes;
@@ -292,12 +294,11 @@ void Worker::service(EngineStream& s) noexcept {
   }
   if (ended) finish(s, s.input.end_ns_.load(std::memory_order_relaxed));
   publish_counters(s);
-  announce_frames();
 }
 
-// One doorbell per serviced stream, not per frame: a sink thread that went to sleep between
-// frames costs a futex wake each time (several microseconds in a VM), which as fast as possible
-// was a fifth of the worker's time. In real time a service releases about one frame anyway.
+// One doorbell per pass over the ready streams, not per frame: a sink thread that went to sleep
+// between frames costs a futex wake each time (several microseconds in a VM; as fast as possible
+// that was a fifth of the worker's time). A pass is short: what arrived since the last one.
 void Worker::announce_frames() noexcept {
   if (!frames_unannounced_) return;
   frames_unannounced_ = false;
@@ -315,7 +316,6 @@ void Worker::finish(EngineStream& s, std::int64_t arrival_ns) noexcept {
   s.finished = true;
   publish_counters(s);
   s.counters.finished.store(true, std::memory_order_release);
-  announce_frames();
   if (Wakeup* listener = s.input.listener_.load(std::memory_order_acquire)) listener->ring();
   finished_signal_.ring();
 }
