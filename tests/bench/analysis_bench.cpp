@@ -90,9 +90,39 @@ void BM_AnalysisJaliRunning(benchmark::State& state) {
 
 }  // namespace
 
+// Many streams on one thread, as an engine worker serves them in real time: N extractors, one
+// 256-sample block each in turn (a device period at 48 kHz), so each stream's state has gone
+// cold by its next block. realtime_x: stream-seconds per CPU second; against N = 1 it is the
+// price of the caches that a real-time worker pays and an as-fast-as-possible run does not.
+void BM_AnalysisRoundRobin48k(benchmark::State& state) {
+  const auto streams = static_cast<std::size_t>(state.range(0));
+  int rate = 0;
+  const auto x = speech_seconds("human_alsa_front_left", 2.0, &rate);
+  constexpr std::size_t kBlock = 256;
+  jali::FeatureConfig config;
+  config.sample_rate = rate;
+  std::vector<jali::FeatureExtractor> extractors;
+  extractors.reserve(streams);
+  for (std::size_t i = 0; i < streams; ++i) extractors.emplace_back(config);
+  std::vector<jali::FeatureFrame> out(extractors.front().max_frames(kBlock));
+  std::size_t at = 0;
+  for (auto _ : state) {
+    // One pass: every stream gets its next block (streams read the clip from different places).
+    for (std::size_t i = 0; i < streams; ++i) {
+      const std::size_t from = (at + i * 4096) % (x.size() - kBlock);
+      benchmark::DoNotOptimize(extractors[i].process(std::span(x).subspan(from, kBlock), out));
+    }
+    at += kBlock;
+  }
+  const double stream_seconds = static_cast<double>(state.iterations()) * static_cast<double>(streams * kBlock) / rate;
+  // Stream-seconds analysed per second of CPU: the real-time factor of one core.
+  state.counters["realtime_x"] = benchmark::Counter(stream_seconds, benchmark::Counter::kIsRate);
+}
+
 BENCHMARK(BM_AnalysisFeatures48k)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalysisFeatures32k)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalysisFeatures22k)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalysisFeatures16k)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AnalysisRoundRobin48k)->Arg(1)->Arg(16)->Arg(128)->Arg(512)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AnalysisExtractorSetup48k)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AnalysisJaliRunning)->Unit(benchmark::kMicrosecond);
