@@ -12,7 +12,7 @@ namespace jali::analysis {
 
 FirDecimator::FirDecimator(int factor) : factor_(factor < 1 ? 1 : factor) {
   if (factor_ == 1) {
-    h_ = {1.0f};
+    h_ = SharedTable<float>({1.0f});
     return;
   }
   // Kaiser's design formulas (Oppenheim & Schafer, Discrete-Time Signal Processing, 7.6):
@@ -28,7 +28,7 @@ FirDecimator::FirDecimator(int factor) : factor_(factor < 1 ? 1 : factor) {
   const double cutoff = 0.5 * (pass + stop);
   const double centre = 0.5 * (length - 1);
   const double i0_beta = bessel_i0(beta);
-  h_.resize(static_cast<std::size_t>(length));
+  std::vector<float> h(static_cast<std::size_t>(length));
   double sum = 0.0;
   for (int i = 0; i < length; ++i) {
     const double u = i - centre;
@@ -36,10 +36,11 @@ FirDecimator::FirDecimator(int factor) : factor_(factor < 1 ? 1 : factor) {
                                  : std::sin(2.0 * std::numbers::pi * cutoff * u) / (std::numbers::pi * u);
     const double r = u / centre;
     const double w = bessel_i0(beta * std::sqrt(std::max(0.0, 1.0 - r * r))) / i0_beta;
-    h_[static_cast<std::size_t>(i)] = static_cast<float>(sinc * w);
+    h[static_cast<std::size_t>(i)] = static_cast<float>(sinc * w);
     sum += sinc * w;
   }
-  for (float& v : h_) v = static_cast<float>(v / sum);  // unit gain at DC
+  for (float& v : h) v = static_cast<float>(v / sum);  // unit gain at DC
+  h_ = SharedTable<float>(std::move(h));
 }
 
 JALI_WIDE_VECTOR_CLONES float FirDecimator::apply(std::span<const float> x) const noexcept {

@@ -10,6 +10,8 @@
 #include <span>
 #include <vector>
 
+#include "analysis/shared_table.h"
+
 namespace jali::analysis {
 
 class FirDecimator {
@@ -32,7 +34,7 @@ class FirDecimator {
 
  private:
   int factor_ = 1;
-  std::vector<float> h_;
+  SharedTable<float> h_;
 };
 
 }  // namespace jali::analysis

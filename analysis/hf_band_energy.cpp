@@ -24,22 +24,24 @@ HfBandEnergy::HfBandEnergy(double sample_rate, int length, int taper, double low
                            double smoothing_hz)
     : nfft_(length), taper_(taper) {
   const int n = nfft_;
-  window_.resize(static_cast<std::size_t>(n));
+  std::vector<float> window(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     double w = 1.0;
     if (i < taper_) w = std::sin(0.5 * std::numbers::pi * (i + 0.5) / taper_);
     if (i >= n - taper_) w = std::cos(0.5 * std::numbers::pi * (i - (n - taper_) + 0.5) / taper_);
-    window_[static_cast<std::size_t>(i)] = static_cast<float>(w);
+    window[static_cast<std::size_t>(i)] = static_cast<float>(w);
   }
+  window_ = SharedTable<float>(std::move(window));
   frame_.assign(static_cast<std::size_t>(nfft_), 0.0f);
-  gain_.resize(static_cast<std::size_t>(nfft_ / 2 + 1));
+  std::vector<float> gain(static_cast<std::size_t>(nfft_ / 2 + 1));
   for (int k = 0; k <= nfft_ / 2; ++k) {
     const double f = k * sample_rate / nfft_;
     const double a = hann_band(f, low_hz, high_hz, smoothing_hz);
     // Parseval for a real signal: sum x^2 = (|X0|^2 + 2 sum |Xk|^2 + |X_{N/2}|^2) / N.
     const double parseval = (k == 0 || k == nfft_ / 2) ? 1.0 : 2.0;
-    gain_[static_cast<std::size_t>(k)] = static_cast<float>(a * a * parseval / nfft_);
+    gain[static_cast<std::size_t>(k)] = static_cast<float>(a * a * parseval / nfft_);
   }
+  gain_ = SharedTable<float>(std::move(gain));
   first_bin_ = 0;
   while (first_bin_ <= nfft_ / 2 && gain_[static_cast<std::size_t>(first_bin_)] == 0.0f) ++first_bin_;
   last_bin_ = nfft_ / 2;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "real_fft.h"
+#include "analysis/shared_table.h"
 
 namespace jali::analysis {
 
@@ -36,7 +37,8 @@ class HfBandEnergy {
  private:
   int nfft_ = 0, taper_ = 0;
   int first_bin_ = 0, last_bin_ = -1;         // the bins with a non-zero band mask
-  std::vector<float> window_, frame_, gain_;  // gain_: squared band mask per bin, x Parseval weight
+  SharedTable<float> window_, gain_;  // gain_: squared band mask per bin, x Parseval weight
+  std::vector<float> frame_;
   std::vector<float> power_;                  // |spectrum|^2 of the band's bins
   RealFft fft_;
 };

@@ -125,14 +125,15 @@ IntensityWindow::IntensityWindow(double sample_rate, double minimum_pitch_hz) {
   half_ = static_cast<int>(std::floor(half_seconds_ * sample_rate));
   beta_ = 2.0 * std::numbers::pi * std::numbers::pi + 0.5;
   i0_beta_ = bessel_i0(beta_);
-  w_.resize(static_cast<std::size_t>(2 * half_ + 1));
+  std::vector<float> w(static_cast<std::size_t>(2 * half_ + 1));
   // The window is symmetric (u and -u give the same weight bit for bit): evaluate the
   // Bessel series for one half only.
   for (int i = 0; i <= half_; ++i) {
     const auto v = static_cast<float>(weight(i / sample_rate / half_seconds_));
-    w_[static_cast<std::size_t>(half_ + i)] = v;
-    w_[static_cast<std::size_t>(half_ - i)] = v;
+    w[static_cast<std::size_t>(half_ + i)] = v;
+    w[static_cast<std::size_t>(half_ - i)] = v;
   }
+  w_ = SharedTable<float>(std::move(w));
   full_lane_sum_w_ = lane_sum(w_.data(), 0, 2 * half_ + 1);
 }
 

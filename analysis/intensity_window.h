@@ -8,6 +8,8 @@
 #include <span>
 #include <vector>
 
+#include "analysis/shared_table.h"
+
 namespace jali::analysis {
 
 class IntensityWindow {
@@ -33,7 +35,7 @@ class IntensityWindow {
   int half_ = 0;
   double half_seconds_ = 0.0;
   double beta_ = 0.0, i0_beta_ = 1.0;
-  std::vector<float> w_;
+  SharedTable<float> w_;
   double full_lane_sum_w_ = 0.0;  // sum of w_ as power() adds it up, for whole windows
 };
 

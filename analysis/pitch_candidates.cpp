@@ -144,25 +144,26 @@ PitchCandidateAnalyzer::PitchCandidateAnalyzer(double rate_hz, double floor_hz, 
   nfft_ = std::min(pow2, three);
   extent_ = std::max(nsamp_period_, halfnsamp_window_);
 
-  window_.resize(static_cast<std::size_t>(nsamp_window_));
+  std::vector<float> window(static_cast<std::size_t>(nsamp_window_));
   std::vector<double> w(static_cast<std::size_t>(nsamp_window_));
   for (int i = 1; i <= nsamp_window_; ++i) {
     w[static_cast<std::size_t>(i - 1)] = 0.5 - 0.5 * std::cos(i * 2.0 * std::numbers::pi / (nsamp_window_ + 1));
-    window_[static_cast<std::size_t>(i - 1)] = static_cast<float>(w[static_cast<std::size_t>(i - 1)]);
+    window[static_cast<std::size_t>(i - 1)] = static_cast<float>(w[static_cast<std::size_t>(i - 1)]);
   }
+  window_ = SharedTable<float>(std::move(window));
   // Normalised autocorrelation of the window (computed directly, in double).
-  window_r_.assign(static_cast<std::size_t>(nsamp_window_ + 1), 0.0);
+  std::vector<double> window_r(static_cast<std::size_t>(nsamp_window_ + 1), 0.0);
   for (int lag = 0; lag <= nsamp_window_; ++lag) {
     double s = 0.0;
     for (int i = 0; i + lag < nsamp_window_; ++i)
       s += w[static_cast<std::size_t>(i)] * w[static_cast<std::size_t>(i + lag)];
-    window_r_[static_cast<std::size_t>(lag)] = s;
+    window_r[static_cast<std::size_t>(lag)] = s;
   }
-  const double r0 = window_r_[0];
-  for (double& v : window_r_) v /= r0;
-  inverse_window_r_.resize(window_r_.size());
-  for (std::size_t i = 0; i < window_r_.size(); ++i)
-    inverse_window_r_[i] = window_r_[i] > 0.0 ? 1.0 / window_r_[i] : 0.0;
+  const double r0 = window_r[0];
+  for (double& v : window_r) v /= r0;
+  std::vector<double> inverse(window_r.size());
+  for (std::size_t i = 0; i < window_r.size(); ++i) inverse[i] = window_r[i] > 0.0 ? 1.0 / window_r[i] : 0.0;
+  inverse_window_r_ = SharedTable<double>(std::move(inverse));
 
   frame_.assign(static_cast<std::size_t>(nfft_), 0.0f);
   r_.assign(static_cast<std::size_t>(2 * brent_ixmax_ + 1), 0.0);

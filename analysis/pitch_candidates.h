@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "real_fft.h"
+#include "analysis/shared_table.h"
 
 namespace jali::analysis {
 
@@ -58,9 +59,8 @@ class PitchCandidateAnalyzer {
   int nsamp_period_ = 0, halfnsamp_period_ = 0;
   int nsamp_window_ = 0, halfnsamp_window_ = 0;
   int maximum_lag_ = 0, brent_ixmax_ = 0, nfft_ = 0, extent_ = 0;
-  std::vector<float> window_;    // Hanning, nsamp_window_
-  std::vector<double> window_r_; // normalised autocorrelation of the window, lags 0..nsamp_window
-  std::vector<double> inverse_window_r_;
+  SharedTable<float> window_;            // Hanning, nsamp_window_
+  SharedTable<double> inverse_window_r_; // 1 / normalised autocorrelation of the window, lags 0..nsamp_window
   std::vector<float> frame_;     // nfft_
   std::vector<double> r_;        // lags -brent_ixmax .. +brent_ixmax, index lag + brent_ixmax
   std::vector<float> power_;     // |spectrum|^2, nfft_ / 2 + 1 bins
