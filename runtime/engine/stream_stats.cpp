@@ -10,6 +10,7 @@ StreamStats EngineStats::total() const {
   StreamStats t;
   double weighted = 0.0;
   bool all_finished = !streams.empty();
+  bool all_muted = !streams.empty();
   for (const auto& s : streams) {
     t.frames += s.frames;
     t.deadline_misses += s.deadline_misses;
@@ -37,9 +38,11 @@ StreamStats EngineStats::total() const {
     t.deadline_seconds = std::max(t.deadline_seconds, s.deadline_seconds);
     weighted += s.latency_mean_ns * static_cast<double>(s.frames);
     all_finished = all_finished && s.finished;
+    all_muted = all_muted && s.muted;
   }
   t.latency_mean_ns = t.frames > 0 ? weighted / static_cast<double>(t.frames) : 0.0;
   t.finished = all_finished;
+  t.muted = all_muted;
   return t;
 }
 

@@ -46,7 +46,7 @@ struct StreamStats {
 struct EngineStats {
   std::vector<StreamStats> streams;
   // Sums of the counters, max of the maxima, frame-weighted mean latency; p50/p99 = the worst
-  // stream's.
+  // stream's; finished and muted when every stream is.
   StreamStats total() const;
 };
 

@@ -109,3 +109,26 @@ TEST_CASE("every frame carries arrival and emit times; a tiny deadline is missed
   const std::string line = engine::format_stats_line(s);
   CHECK(line.find(std::to_string(s.frames) + " deadline misses") != std::string::npos);
 }
+
+TEST_CASE("the engine total is muted and finished only when every stream is", "[engine]") {
+  engine::EngineStats stats;
+  CHECK_FALSE(stats.total().muted);  // no streams: nothing to say
+  CHECK_FALSE(stats.total().finished);
+  engine::StreamStats a, b;
+  a.frames = 10;
+  b.frames = 30;
+  a.muted = true;
+  a.finished = true;
+  stats.streams = {a, b};
+  auto t = stats.total();
+  CHECK(t.frames == 40);
+  CHECK_FALSE(t.muted);
+  CHECK_FALSE(t.finished);
+  CHECK(engine::format_stats_line(t).find("muted") == std::string::npos);
+  stats.streams[1].muted = true;
+  stats.streams[1].finished = true;
+  t = stats.total();
+  CHECK(t.muted);
+  CHECK(t.finished);
+  CHECK(engine::format_stats_line(t).find("; muted") != std::string::npos);
+}
