@@ -81,6 +81,7 @@ int run_bench_command(int argc, char** argv) {
   app.add_flag("--strict-misses", s.strict_misses, "--find-capacity: count every deadline miss, platform stalls too");
   app.add_flag("--in-phase", s.in_phase, "every stream plays the material from the same instant (default: stream i plays it from i/N of an utterance in, so the streams also end one after another)");
   app.add_option("--capacity-limit", capacity_limit, "upper bound of the capacity search")->check(CLI::Range(1, 65536));
+  app.add_option("--capacity-trials", s.capacity_trials, "--find-capacity: a stream count passes only if each of K trials does (default 1)")->check(CLI::Range(1, 100));
   app.add_option("--sweep-latency", sweep, "comma-separated look-aheads (ms): fidelity vs the offline render")->excludes(fc);
   try {
     app.parse(argc, argv);
@@ -121,7 +122,8 @@ int run_bench_command(int argc, char** argv) {
     std::cout << jali::bench::format_table(r);
     if (capacity >= 0)
       std::cout << "  capacity: " << capacity << " streams with zero drops and "
-                << (s.strict_misses ? "zero deadline misses\n" : "no deadline miss outside a platform stall\n");
+                << (s.strict_misses ? "zero deadline misses" : "no deadline miss outside a platform stall")
+                << (s.capacity_trials > 1 ? " in each of " + std::to_string(s.capacity_trials) + " trials\n" : "\n");
   }
   if (!compare.empty()) (json ? std::cerr : std::cout) << jali::bench::format_compare(j, baseline);
   return 0;

@@ -67,6 +67,7 @@ constexpr double kMaxModeAheadSeconds = 0.25;
 
 void validate(const BenchSettings& s) {
   if (s.streams < 1) throw InputError("--streams must be >= 1");
+  if (s.capacity_trials < 1) throw InputError("--capacity-trials must be >= 1");
   if (s.workers < 1) throw InputError("--workers must be >= 1");
   if (!(s.seconds > 0.0)) throw InputError("--seconds must be > 0");
   if (!(s.latency_ms >= 0.0)) throw InputError("--latency must be >= 0");
@@ -251,21 +252,31 @@ CapacityResult find_capacity(const BenchSettings& base, int limit, void (*progre
   const BenchMaterial m = load(s);
   const HdrHistogram compute = probe_compute(m, s);
   CapacityResult c;
-  auto trial = [&](int n) {
+  const int repeats = std::max(1, base.capacity_trials);
+  auto run_once = [&](int n, int k, BenchResult& r) {
     s.streams = n;
-    BenchResult r = run_bench(s, m, compute);
+    r = run_bench(s, m, compute);
     const std::uint64_t blamed = s.strict_misses ? r.deadline_misses : r.deadline_misses - r.explained_misses;
     const bool ok = blamed == 0 && r.drops == 0 && r.frames > 0;
-    c.trials.emplace_back(n, ok);
     if (progress != nullptr) {
-      char line[200];
+      char trial_of[64] = "";
+      if (repeats > 1) std::snprintf(trial_of, sizeof trial_of, " (trial %d of %d)", k + 1, repeats);
+      char line[400];
       std::snprintf(line, sizeof line,
-                    "%d streams: %s (%llu misses, %llu of them in platform stalls; %llu drops, latency p99 %.3f ms, CPU %.0f %%)", n,
-                    ok ? "ok" : "FAIL", static_cast<unsigned long long>(r.deadline_misses),
+                    "%d streams%s: %s (%llu misses, %llu of them in platform stalls; %llu drops, latency p99 %.3f ms, CPU %.0f %%)", n,
+                    trial_of, ok ? "ok" : "FAIL", static_cast<unsigned long long>(r.deadline_misses),
                     static_cast<unsigned long long>(r.explained_misses), static_cast<unsigned long long>(r.drops),
                     r.latency_ms.p99, r.cpu_percent);
       progress(line);
     }
+    return ok;
+  };
+  // A count passes when every one of its trials does; the first failure decides.
+  auto trial = [&](int n) {
+    BenchResult r;
+    bool ok = true;
+    for (int k = 0; k < repeats && ok; ++k) ok = run_once(n, k, r);
+    c.trials.emplace_back(n, ok);
     if (ok && n > c.streams) {
       c.streams = n;
       c.at_capacity = std::move(r);

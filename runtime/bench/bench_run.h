@@ -32,6 +32,9 @@ struct BenchSettings {
   // --find-capacity: a trial passes with zero drops and no deadline miss outside a platform
   // stall (the default: on a shared host the stalls are the neighbours'), or, strict, zero misses.
   bool strict_misses = false;
+  // --find-capacity: a stream count passes only if each of this many trials passes (a figure
+  // that held K times in a row is one to plan a show on; one burst fails a count).
+  int capacity_trials = 1;
   // Every stream plays the material from the same instant (worst case: their load bursts
   // coincide). Default: stream i plays it from i / N of an utterance in (bench::phase_streams).
   bool in_phase = false;

@@ -199,3 +199,35 @@ TEST_CASE("bench: --compare ratios and verdicts") {
   CHECK(out.find("compute_us.p999") != std::string::npos);  // missing: listed
   CHECK_THROWS_AS(jali::bench::format_compare(cur, json::array()), jali::InputError);
 }
+
+TEST_CASE("bench: --find-capacity with --capacity-trials runs every trial of a count and reports the search") {
+  // One or two streams: a count passes only if both of its trials pass. On a loaded machine a
+  // trial may still fail (then the search reports what passed, or exits 1 if nothing did); what
+  // must hold is the shape of the search and of the answer.
+  const auto r = jali::test::run_jali("bench --find-capacity --streams 1 --capacity-limit 2 --seconds 1 --capacity-trials 2 --json");
+  INFO(r.err);
+  REQUIRE((r.exit_code == 0 || r.exit_code == 1));
+  // The first count is always tried twice unless its first trial fails.
+  const bool first_ok = r.err.find("1 streams (trial 1 of 2): ok") != std::string::npos;
+  CHECK((first_ok || r.err.find("1 streams (trial 1 of 2): FAIL") != std::string::npos));
+  if (first_ok) CHECK(r.err.find("1 streams (trial 2 of 2): ") != std::string::npos);
+  if (r.exit_code == 1) {
+    CHECK(r.err.find("not even 1 stream(s)") != std::string::npos);
+    return;
+  }
+  const json j = json::parse(r.out);
+  const int capacity = j["capacity_streams"].get<int>();
+  CHECK(capacity >= 1);
+  CHECK(capacity <= 2);
+  CHECK(j["streams"] == capacity);  // the figures are those of a passing run at that count
+  CHECK(j["settings"]["capacity_trials"] == 2);
+  CHECK(j["settings"]["mode"] == "realtime");
+  // A count that passed ran both trials, and said so.
+  CHECK(r.err.find(std::to_string(capacity) + " streams (trial 2 of 2): ok") != std::string::npos);
+}
+
+TEST_CASE("bench: --capacity-trials must be at least 1") {
+  const auto r = jali::test::run_jali("bench --find-capacity --capacity-trials 0");
+  CHECK(r.exit_code != 0);
+  CHECK(r.err.find("capacity-trials") != std::string::npos);
+}
