@@ -12,6 +12,7 @@
 #include "coarticulation/phoneme_classes.h"
 #include "runtime/input_error.h"
 #include "runtime/jali_field.h"
+#include "runtime/phonemes_ahead.h"
 
 namespace jali {
 
@@ -91,21 +92,25 @@ RenderResult render_aligned_speech(const AudioClip& clip, const AlignedSpeech& s
   }
   if (options.ja_override || options.li_override) r.jali_source += ", with override";
 
-  // Frames: the streaming pipeline fed the whole file.
+  // Frames: the streaming pipeline fed the whole file, phonemes a few seconds ahead of the audio.
   VoicePipeline pipeline(config);
-  for (const PhonemeEvent& e : speech.phonemes) pipeline.push_phoneme(e);
+  PhonemesAhead phonemes(pipeline, speech.phonemes);
   std::vector<Frame> scratch(512);
   auto drain = [&] {
     for (std::size_t n; (n = pipeline.pull_frames(scratch)) > 0;)
       r.frames.insert(r.frames.end(), scratch.begin(), scratch.begin() + static_cast<long>(n));
   };
   std::span<const float> rest(clip.samples);
+  std::size_t fed = 0;
   while (!rest.empty()) {
     const auto block = rest.first(std::min(rest.size(), kBlock));
+    fed += block.size();
+    phonemes.audio_until(static_cast<double>(fed) / clip.sample_rate);
     pipeline.push_audio(block);
     rest = rest.subspan(block.size());
     drain();
   }
+  phonemes.all();
   pipeline.finish();
   drain();
   r.counters = pipeline.counters();

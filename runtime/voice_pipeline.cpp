@@ -338,6 +338,7 @@ std::size_t VoicePipeline::pull_frames(std::span<Frame> out) noexcept {
     ++p.counters.frames;
     p.poll_keys();
   }
+  p.counters.pulses_dropped = p.coarticulator.sampler().dropped();
   return n;
 }
 

@@ -64,6 +64,9 @@ struct PipelineCounters {
   std::uint64_t provisional_frames = 0;  // released (latency reached) before they were final
   std::uint64_t slew_limited_frames = 0; // frames where the continuity limit changed a channel
   std::uint64_t jali_keys = 0;           // JA/LI keys applied
+  // Motion-curve pulses the frame sampler had no room for (its capacity is fixed): frames that
+  // needed them are wrong, so anything above 0 is reported (stats line, jali render).
+  std::uint64_t pulses_dropped = 0;
 };
 
 class VoicePipeline {

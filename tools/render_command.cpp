@@ -116,6 +116,9 @@ int run_render(int argc, char** argv) {
   options.stats = stats == "running" ? jali::StatsMode::Running : jali::StatsMode::Global;
   options.audit = audit;
   const jali::RenderResult result = jali::render_aligned_speech(clip, speech, options);
+  if (result.counters.pulses_dropped > 0)
+    std::fprintf(stderr, "jali render: warning: %llu motion-curve pulses did not fit the frame sampler; frames near them are wrong\n",
+                 static_cast<unsigned long long>(result.counters.pulses_dropped));
 
   const bool write = !out_path.empty() || (!summary && !audit);
   if (write) {

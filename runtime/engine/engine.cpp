@@ -163,6 +163,7 @@ EngineStats Engine::stats() const {
     t.phonemes_rejected = c.phonemes_rejected.load(std::memory_order_relaxed);
     t.phonemes_late = c.phonemes_late.load(std::memory_order_relaxed);
     t.nonfinite_samples = c.nonfinite_samples.load(std::memory_order_relaxed);
+    t.pulses_dropped = c.pulses_dropped.load(std::memory_order_relaxed);
     t.controls_queued = s.input.controls().pushed();
     t.controls_dropped = s.input.controls().dropped();
     t.controls_applied = c.controls_applied.load(std::memory_order_relaxed);

@@ -28,6 +28,7 @@ StreamStats EngineStats::total() const {
     t.phonemes_rejected += s.phonemes_rejected;
     t.phonemes_late += s.phonemes_late;
     t.nonfinite_samples += s.nonfinite_samples;
+    t.pulses_dropped += s.pulses_dropped;
     t.controls_queued += s.controls_queued;
     t.controls_dropped += s.controls_dropped;
     t.controls_applied += s.controls_applied;
@@ -65,6 +66,8 @@ std::string format_stats_line(const StreamStats& s) {
                   s.controls_applied, s.controls_rejected, s.controls_dropped);
     line += buf;
   }
+  // Never expected (phonemes reach the pipeline as their audio does); frames near them are wrong.
+  if (s.pulses_dropped > 0) line += "; " + std::to_string(s.pulses_dropped) + " curve pulses dropped (sampler full)";
   if (s.muted) line += "; muted";
   return line;
 }

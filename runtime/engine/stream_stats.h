@@ -32,6 +32,7 @@ struct StreamStats {
   std::uint64_t phonemes_rejected = 0; // by the pipeline (out of order, overlapping, invalid)
   std::uint64_t phonemes_late = 0;     // arrived after frames they would have shaped were out
   std::uint64_t nonfinite_samples = 0;
+  std::uint64_t pulses_dropped = 0;    // motion-curve pulses the frame sampler had no room for
   std::uint64_t controls_queued = 0;   // live controls accepted by the control queue
   std::uint64_t controls_dropped = 0;  // control queue full
   std::uint64_t controls_applied = 0;  // by the worker

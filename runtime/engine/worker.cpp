@@ -330,6 +330,7 @@ void Worker::publish_counters(EngineStream& s) noexcept {
   c.phonemes_rejected.store(p.phonemes_rejected, std::memory_order_relaxed);
   c.phonemes_late.store(p.phonemes_late, std::memory_order_relaxed);
   c.nonfinite_samples.store(p.nonfinite_samples, std::memory_order_relaxed);
+  c.pulses_dropped.store(p.pulses_dropped, std::memory_order_relaxed);
 }
 
 }  // namespace jali::engine

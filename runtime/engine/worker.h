@@ -45,6 +45,7 @@ struct StreamCounters {
   std::atomic<std::uint64_t> phonemes_rejected{0};
   std::atomic<std::uint64_t> phonemes_late{0};
   std::atomic<std::uint64_t> nonfinite_samples{0};
+  std::atomic<std::uint64_t> pulses_dropped{0};
   std::atomic<std::uint64_t> controls_applied{0};
   std::atomic<std::uint64_t> controls_rejected{0};
   std::atomic<std::int64_t> latency_us{0};  // the look-ahead in force (live controls change it)
