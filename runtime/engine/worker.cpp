@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "runtime/phonemes_ahead.h"
 #include "runtime/rt/realtime_scope.h"
 #include "runtime/rt/thread_name.h"
 #include "runtime/rt/thread_priority.h"
@@ -110,6 +111,14 @@ void Worker::take_phonemes(EngineStream& s) noexcept {
   while (s.held_count < cap) {
     TimedPhoneme& slot = s.held[(s.held_head + s.held_count) % cap];
     if (!s.input.phonemes_.try_pop(slot)) break;
+    // A phoneme far ahead of the audio (a whole line sent at once) waits until its audio is
+    // near: no frame before then depends on it (the lead is beyond the model's horizon), and the
+    // frame sampler, which holds every pulse from its phoneme's push until sampling passes it,
+    // has room for seconds of pulses, not a whole line's. Starts are in order, so holds are too.
+    const double hold = slot.event.start.seconds - PhonemesAhead::kLeadSeconds;
+    if (hold > 0.0 && std::isfinite(hold))
+      slot.release_sample = std::max(slot.release_sample,
+                                     static_cast<std::uint64_t>(hold * s.config.pipeline.sample_rate));
     ++s.held_count;
   }
 }

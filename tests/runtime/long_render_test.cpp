@@ -99,3 +99,40 @@ TEST_CASE("a frame sampler that runs out of room is counted, not silent", "[rend
   s.pulses_dropped = 0;
   CHECK(engine::format_stats_line(s).find("curve pulses") == std::string::npos);
 }
+
+TEST_CASE("a stream given a whole long utterance's phonemes up front streams it like the offline render",
+          "[render][long][engine]") {
+  // A TTS character knows its line before it speaks and may send every phoneme at once. The
+  // worker holds them until their audio is near, so the frame sampler never sees the whole line.
+  const Utterance one = whole_frames_utterance();
+  const Utterance u = repeat_utterance(one, 60);  // 89 s, ~680 phonemes: fits the ingest queue
+  REQUIRE(u.speech.phonemes.size() < 1000);
+  RenderOptions o;
+  o.stats = StatsMode::Running;
+  const RenderResult offline = render_aligned_speech(u.clip, u.speech, o);
+
+  engine::Engine e(engine::EngineConfig{});
+  sinks::MemorySink sink;
+  engine::StreamConfig sc;
+  sc.pipeline.sample_rate = u.clip.sample_rate;
+  sc.pipeline.stats = StatsMode::Running;
+  sc.pipeline.latency = VoicePipeline(sc.pipeline).horizon();  // frames final: comparable with offline
+  const auto id = e.add_stream(sc);
+  e.add_sink(sink);
+  const std::vector<std::uint64_t> at_once(u.speech.phonemes.size(), 0);  // all before the first block
+  engine::ReplayStream rs = aligned_replay(e.input(id), u);
+  rs.release_samples = at_once;
+  engine::ReplayFeeder feeder({rs}, {});
+  e.start();
+  feeder.start();
+  feeder.join();
+  REQUIRE(e.wait_finished(std::chrono::seconds(120)));
+  e.stop();
+  const engine::StreamStats s = e.stats().streams[0];
+  CHECK(s.pulses_dropped == 0);
+  CHECK(s.phonemes_rejected == 0);
+  CHECK(s.phonemes_dropped == 0);
+  const std::vector<Frame> frames = sink.frames(static_cast<std::uint32_t>(id));
+  REQUIRE(frames.size() == offline.frames.size());
+  CHECK(max_abs_diff(frames, offline.frames) < 1e-6);
+}
