@@ -54,6 +54,13 @@ FeatureExtractor::FeatureExtractor(const FeatureConfig& config) : config_(config
   path_ = analysis::PitchPath(path_config(config_, pitch_.ceiling_hz()));
   const int N = hf_length(config_.sample_rate);
   hf_ = analysis::HfBandEnergy(fs_, N, N / 4, summary_.hf_low_hz, summary_.hf_high_hz, config_.hf_smoothing_hz);
+  if (config_.table_interner != nullptr) {
+    const analysis::TableInterner& tables = *config_.table_interner;
+    intensity_.share_tables(tables);
+    decimator_.share_tables(tables);
+    pitch_.share_tables(tables);
+    hf_.share_tables(tables);
+  }
   const int H = hf_.hop();
 
   const double step_samples = config_.step * fs_;

@@ -23,6 +23,10 @@ struct FeatureFrame {
   float hf_intensity_db = kSilenceDb; // same measure restricted to the high band
 };
 
+namespace analysis {
+class TableInterner;
+}
+
 struct FeatureConfig {
   int sample_rate = 0;                 // Hz, 16000 .. 48000 (validated)
   double step = 0.01;                  // frame step, seconds (0.001 .. 0.05)
@@ -69,6 +73,10 @@ struct FeatureConfig {
   double hf_low_hz = 8000.0;
   double hf_high_hz = 20000.0;
   double hf_smoothing_hz = 100.0;
+
+  // Optional: who shares the analysis's immutable tables among streams (analysis/shared_table.h);
+  // null = each extractor keeps its own. The pipeline sets the process's (runtime/analysis_tables.h).
+  const analysis::TableInterner* table_interner = nullptr;
 
   // Throws std::invalid_argument naming the first bad field.
   void validate() const;

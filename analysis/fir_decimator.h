@@ -32,6 +32,9 @@ class FirDecimator {
   // x must hold factor() * (count - 1) + taps() samples starting at first_input(m0).
   void apply(std::span<const float> x, int count, float* out) const noexcept;
 
+  // Swaps the tables for `tables`' equal ones (construction time; values unchanged).
+  void share_tables(const TableInterner& tables);
+
  private:
   int factor_ = 1;
   SharedTable<float> h_;

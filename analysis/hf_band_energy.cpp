@@ -50,6 +50,11 @@ HfBandEnergy::HfBandEnergy(double sample_rate, int length, int taper, double low
   power_.assign(gain_.size(), 0.0f);
 }
 
+void HfBandEnergy::share_tables(const TableInterner& tables) {
+  window_ = tables.intern(window_);
+  gain_ = tables.intern(gain_);
+}
+
 namespace {
 
 // True when every one of the n samples is zero (+0 or -0), eight at a time (n % 8 == 0 is

@@ -34,6 +34,9 @@ class HfBandEnergy {
   // x: length() samples.
   double energy(std::span<const float> x) noexcept;
 
+  // Swaps the tables for `tables`' equal ones (construction time; values unchanged).
+  void share_tables(const TableInterner& tables);
+
  private:
   int nfft_ = 0, taper_ = 0;
   int first_bin_ = 0, last_bin_ = -1;         // the bins with a non-zero band mask

@@ -31,6 +31,9 @@ class IntensityWindow {
   // (Praat clips the window to the sound); the rest are ignored. Returns mean power (Pa^2).
   double power(std::span<const float> x, int lo, int hi) const noexcept;
 
+  // Swaps the tables for `tables`' equal ones (construction time; values unchanged).
+  void share_tables(const TableInterner& tables);
+
  private:
   int half_ = 0;
   double half_seconds_ = 0.0;

@@ -171,6 +171,11 @@ PitchCandidateAnalyzer::PitchCandidateAnalyzer(double rate_hz, double floor_hz, 
   power_.assign(static_cast<std::size_t>(nfft_ / 2 + 1), 0.0f);
 }
 
+void PitchCandidateAnalyzer::share_tables(const TableInterner& tables) {
+  window_ = tables.intern(window_);
+  inverse_window_r_ = tables.intern(inverse_window_r_);
+}
+
 std::int64_t PitchCandidateAnalyzer::first_sample(double t) const noexcept {
   // Praat: leftSample = Sampled_xToLowIndex(t) with sample i (1-based) at (i - 0.5) dx.
   const auto left0 = static_cast<std::int64_t>(std::floor(t * rate_ - 0.5));

@@ -1,14 +1,13 @@
 #pragma once
-// An immutable lookup table (a window, filter taps, a band mask) that every stream building the
-// same one shares. A real-time worker serves hundreds of streams one device period at a time,
-// so by a stream's next block its own copies of these tables have left the cache; one shared
-// copy stays there (BM_AnalysisRoundRobin48k: 512 streams in turn cost ~40 % more per
-// stream-second than one).
+// An immutable lookup table (a window, filter taps, a band mask), held by shared ownership so
+// that streams with the same configuration can read one copy. A real-time worker serves
+// hundreds of streams one device period at a time, so by a stream's next block its own copies of
+// these tables have left the cache; one shared copy stays there (BM_AnalysisRoundRobin48k).
 //
-// Tables are interned by content when built: equal values give the same storage, whoever asked
-// first. Construction only (allocates, and takes a lock on the intern set: several control
-// threads may build pipelines at once); reading is plain memory access, and the values are those
-// the caller computed, so results are bit for bit what a private copy gives.
+// Sharing is the owner's choice: FeatureConfig::table_interner, when set, swaps each table for
+// the interner's equal one after construction. The interner lives outside analysis/ (it has to
+// be safe to call from several threads: runtime/analysis_tables.h); reading a table is plain
+// memory access and the values are bit for bit those computed, shared or not.
 #include <cstddef>
 #include <memory>
 #include <span>
@@ -20,20 +19,30 @@ template <typename T>
 class SharedTable {
  public:
   SharedTable() = default;
-  explicit SharedTable(std::vector<T> values);
+  explicit SharedTable(std::vector<T> values)
+      : SharedTable(std::make_shared<const std::vector<T>>(std::move(values))) {}
+  explicit SharedTable(std::shared_ptr<const std::vector<T>> storage)
+      : storage_(std::move(storage)), data_(storage_->data()), size_(storage_->size()) {}
 
   const T* data() const noexcept { return data_; }
   std::size_t size() const noexcept { return size_; }
   const T& operator[](std::size_t i) const noexcept { return data_[i]; }
   std::span<const T> span() const noexcept { return {data_, size_}; }
+  const std::shared_ptr<const std::vector<T>>& storage() const noexcept { return storage_; }
 
  private:
-  std::shared_ptr<const std::vector<T>> owner_;
+  std::shared_ptr<const std::vector<T>> storage_;
   const T* data_ = nullptr;
   std::size_t size_ = 0;
 };
 
-extern template class SharedTable<float>;
-extern template class SharedTable<double>;
+// Gives back a table with the same values (bytes), possibly one that other objects share.
+// Called at construction only.
+class TableInterner {
+ public:
+  virtual ~TableInterner() = default;
+  virtual SharedTable<float> intern(const SharedTable<float>& table) const = 0;
+  virtual SharedTable<double> intern(const SharedTable<double>& table) const = 0;
+};
 
 }  // namespace jali::analysis

@@ -10,6 +10,7 @@
 #include "analysis/feature_extractor.h"
 #include "coarticulation/coarticulator.h"
 #include "coarticulation/phoneme_classes.h"
+#include "runtime/analysis_tables.h"
 #include "runtime/jali_field.h"
 
 namespace jali {
@@ -100,6 +101,7 @@ struct VoicePipeline::Impl {
   static FeatureConfig feature_config(const PipelineConfig& c) {
     FeatureConfig f;
     f.sample_rate = c.sample_rate;
+    f.table_interner = &shared_analysis_tables();  // one copy of the tables for every stream
     return f;
   }
   static float initial_ja(const PipelineConfig& c) {

@@ -10,6 +10,7 @@
 #include "analysis/feature_extractor.h"
 #include "analysis/jali_estimator.h"
 #include "coarticulation/phoneme_classes.h"
+#include "runtime/analysis_tables.h"
 #include "runtime/audio_file.h"
 
 namespace {
@@ -101,6 +102,7 @@ void BM_AnalysisRoundRobin48k(benchmark::State& state) {
   constexpr std::size_t kBlock = 256;
   jali::FeatureConfig config;
   config.sample_rate = rate;
+  config.table_interner = &jali::shared_analysis_tables();  // as every pipeline has them
   std::vector<jali::FeatureExtractor> extractors;
   extractors.reserve(streams);
   for (std::size_t i = 0; i < streams; ++i) extractors.emplace_back(config);
