@@ -55,7 +55,7 @@ FeatureExtractor::FeatureExtractor(const FeatureConfig& config) : config_(config
   const int N = hf_length(config_.sample_rate);
   hf_ = analysis::HfBandEnergy(fs_, N, N / 4, summary_.hf_low_hz, summary_.hf_high_hz, config_.hf_smoothing_hz);
   if (config_.table_interner != nullptr) {
-    const analysis::TableInterner& tables = *config_.table_interner;
+    analysis::TableInterner& tables = *config_.table_interner;
     intensity_.share_tables(tables);
     decimator_.share_tables(tables);
     pitch_.share_tables(tables);

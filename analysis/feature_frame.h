@@ -76,7 +76,7 @@ struct FeatureConfig {
 
   // Optional: who shares the analysis's immutable tables among streams (analysis/shared_table.h);
   // null = each extractor keeps its own. The pipeline sets the process's (runtime/analysis_tables.h).
-  const analysis::TableInterner* table_interner = nullptr;
+  analysis::TableInterner* table_interner = nullptr;
 
   // Throws std::invalid_argument naming the first bad field.
   void validate() const;

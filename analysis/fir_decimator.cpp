@@ -43,7 +43,7 @@ FirDecimator::FirDecimator(int factor) : factor_(factor < 1 ? 1 : factor) {
   h_ = SharedTable<float>(std::move(h));
 }
 
-void FirDecimator::share_tables(const TableInterner& tables) { h_ = tables.intern(h_); }
+void FirDecimator::share_tables(TableInterner& tables) { h_ = tables.intern(h_); }
 
 JALI_WIDE_VECTOR_CLONES float FirDecimator::apply(std::span<const float> x) const noexcept {
   // Eight independent partial sums so the compiler can vectorise without reassociating.

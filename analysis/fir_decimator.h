@@ -33,7 +33,7 @@ class FirDecimator {
   void apply(std::span<const float> x, int count, float* out) const noexcept;
 
   // Swaps the tables for `tables`' equal ones (construction time; values unchanged).
-  void share_tables(const TableInterner& tables);
+  void share_tables(TableInterner& tables);
 
  private:
   int factor_ = 1;

@@ -50,7 +50,7 @@ HfBandEnergy::HfBandEnergy(double sample_rate, int length, int taper, double low
   power_.assign(gain_.size(), 0.0f);
 }
 
-void HfBandEnergy::share_tables(const TableInterner& tables) {
+void HfBandEnergy::share_tables(TableInterner& tables) {
   window_ = tables.intern(window_);
   gain_ = tables.intern(gain_);
 }

@@ -35,7 +35,7 @@ class HfBandEnergy {
   double energy(std::span<const float> x) noexcept;
 
   // Swaps the tables for `tables`' equal ones (construction time; values unchanged).
-  void share_tables(const TableInterner& tables);
+  void share_tables(TableInterner& tables);
 
  private:
   int nfft_ = 0, taper_ = 0;

@@ -137,7 +137,7 @@ IntensityWindow::IntensityWindow(double sample_rate, double minimum_pitch_hz) {
   full_lane_sum_w_ = lane_sum(w_.data(), 0, 2 * half_ + 1);
 }
 
-void IntensityWindow::share_tables(const TableInterner& tables) { w_ = tables.intern(w_); }
+void IntensityWindow::share_tables(TableInterner& tables) { w_ = tables.intern(w_); }
 
 double IntensityWindow::weight(double u) const noexcept {
   const double root = 1.0 - u * u;

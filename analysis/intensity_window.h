@@ -32,7 +32,7 @@ class IntensityWindow {
   double power(std::span<const float> x, int lo, int hi) const noexcept;
 
   // Swaps the tables for `tables`' equal ones (construction time; values unchanged).
-  void share_tables(const TableInterner& tables);
+  void share_tables(TableInterner& tables);
 
  private:
   int half_ = 0;

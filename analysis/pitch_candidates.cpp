@@ -171,7 +171,7 @@ PitchCandidateAnalyzer::PitchCandidateAnalyzer(double rate_hz, double floor_hz, 
   power_.assign(static_cast<std::size_t>(nfft_ / 2 + 1), 0.0f);
 }
 
-void PitchCandidateAnalyzer::share_tables(const TableInterner& tables) {
+void PitchCandidateAnalyzer::share_tables(TableInterner& tables) {
   window_ = tables.intern(window_);
   inverse_window_r_ = tables.intern(inverse_window_r_);
 }

@@ -53,7 +53,7 @@ class PitchCandidateAnalyzer {
   double window_seconds() const noexcept { return nsamp_window_ / rate_; }
 
   // Swaps the tables for `tables`' equal ones (construction time; values unchanged).
-  void share_tables(const TableInterner& tables);
+  void share_tables(TableInterner& tables);
 
  private:
   double rate_ = 0.0, dx_ = 0.0, floor_ = 0.0, ceiling_ = 0.0;

@@ -41,8 +41,8 @@ class SharedTable {
 class TableInterner {
  public:
   virtual ~TableInterner() = default;
-  virtual SharedTable<float> intern(const SharedTable<float>& table) const = 0;
-  virtual SharedTable<double> intern(const SharedTable<double>& table) const = 0;
+  virtual SharedTable<float> intern(const SharedTable<float>& table) = 0;
+  virtual SharedTable<double> intern(const SharedTable<double>& table) = 0;
 };
 
 }  // namespace jali::analysis

@@ -43,20 +43,18 @@ class InternSet {
 
 class ProcessTables final : public analysis::TableInterner {
  public:
-  analysis::SharedTable<float> intern(const analysis::SharedTable<float>& t) const override { return floats_.intern(t); }
-  analysis::SharedTable<double> intern(const analysis::SharedTable<double>& t) const override {
-    return doubles_.intern(t);
-  }
+  analysis::SharedTable<float> intern(const analysis::SharedTable<float>& t) override { return floats_.intern(t); }
+  analysis::SharedTable<double> intern(const analysis::SharedTable<double>& t) override { return doubles_.intern(t); }
 
  private:
-  mutable InternSet<float> floats_;
-  mutable InternSet<double> doubles_;
+  InternSet<float> floats_;
+  InternSet<double> doubles_;
 };
 
 }  // namespace
 
-const analysis::TableInterner& shared_analysis_tables() {
-  static const ProcessTables tables;  // lives until exit; holds one copy of each distinct table
+analysis::TableInterner& shared_analysis_tables() {
+  static ProcessTables tables;  // lives until exit; holds one copy of each distinct table
   return tables;
 }
 

@@ -8,6 +8,6 @@
 
 namespace jali {
 
-const analysis::TableInterner& shared_analysis_tables();
+analysis::TableInterner& shared_analysis_tables();
 
 }  // namespace jali

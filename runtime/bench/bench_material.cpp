@@ -85,14 +85,14 @@ BenchMaterial load_material(const std::string& audio_path, const std::string& ph
   return m;
 }
 
-PhasedMaterial phase_streams(const BenchMaterial& m, int streams) {
+PhasedMaterial phase_streams(const BenchMaterial& m, int streams, bool in_step) {
   const std::size_t period = m.utterance_samples;
   const double rate = m.clip.sample_rate;
   if (period == 0 || m.clip.samples.size() < period || streams < 1)
     throw std::invalid_argument("phase_streams: the material is not a whole tiling");
   PhasedMaterial out;
   for (int i = 0; i < streams; ++i) {
-    const auto offset = static_cast<std::size_t>(static_cast<double>(period) * i / streams);
+    const auto offset = in_step ? 0 : static_cast<std::size_t>(static_cast<double>(period) * i / streams);
     out.offsets.push_back(offset);
     const double shift = static_cast<double>(offset) / rate;
     std::vector<PhonemeEvent> mine;

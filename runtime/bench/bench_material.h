@@ -33,7 +33,8 @@ struct PhasedMaterial {
   }
 };
 // A phoneme the start cuts into is left out (that stream's audio begins inside it).
-PhasedMaterial phase_streams(const BenchMaterial& m, int streams);
+// `in_step`: every offset 0 (every stream plays the material from the start).
+PhasedMaterial phase_streams(const BenchMaterial& m, int streams, bool in_step = false);
 
 // Band-limited resampling by a windowed sinc (Blackman window, 32 zero crossings a side, cutoff
 // at 0.95 x the lower Nyquist frequency). Offline: O(n x 64) multiply-adds, no streaming state.

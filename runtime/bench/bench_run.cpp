@@ -164,8 +164,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   ec.realtime_priority = s.realtime ? s.realtime_priority : 0;
   engine::Engine engine(ec);
   std::vector<engine::ReplayStream> replay;
-  const bool phased = s.streams > 1 && !s.in_phase;
-  const PhasedMaterial phases = phased ? phase_streams(m, s.streams) : PhasedMaterial{};
+  const PhasedMaterial phases = phase_streams(m, s.streams, s.in_phase);
   for (int i = 0; i < s.streams; ++i) {
     engine::StreamConfig sc;
     sc.pipeline = pipeline_config(s, m, s.latency_ms / 1000.0);
@@ -174,9 +173,8 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
     const auto id = engine.add_stream(sc);
     engine::ReplayStream rs;
     rs.input = &engine.input(id);
-    rs.samples = phased ? phases.stream_samples(m, static_cast<std::size_t>(i)) : std::span<const float>(m.clip.samples);
-    rs.phonemes = phased ? std::span<const PhonemeEvent>(phases.phonemes[static_cast<std::size_t>(i)])
-                         : std::span<const PhonemeEvent>(m.speech.phonemes);
+    rs.samples = phases.stream_samples(m, static_cast<std::size_t>(i));
+    rs.phonemes = phases.phonemes[static_cast<std::size_t>(i)];
     rs.aligner_lag_seconds = s.aligner_lag_ms / 1000.0;
     replay.push_back(rs);
   }
