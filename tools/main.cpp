@@ -5,6 +5,7 @@
 #include <exception>
 #include <string_view>
 
+#include "runtime/rt/huge_page_heap.h"
 #include "tools/command.h"
 
 namespace jali::cli {
@@ -30,6 +31,8 @@ void print_usage(std::FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Streams' state in 2 MB pages: fewer TLB misses per block (runtime/rt/huge_page_heap.h).
+  jali::rt::reexec_with_huge_page_heap(argv);
   if (argc < 2) {
     print_usage(stderr);
     return 2;

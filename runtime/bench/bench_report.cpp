@@ -43,6 +43,7 @@ nlohmann::json to_json(const BenchResult& r) {
   j["cpu_realtime_factor"] = r.cpu_realtime_factor;
   j["peak_rss_mb"] = r.peak_rss_mb;
   j["memory_per_stream_kb"] = r.memory_per_stream_kb;
+  j["huge_page_heap"] = r.huge_page_heap;
   j["scheduling"] = r.scheduling;
   j["worker_load"] = {{"busy_seconds", r.worker_busy_seconds}, {"cpu_seconds", r.worker_cpu_seconds},
                       {"passes", r.worker_passes},
@@ -95,7 +96,8 @@ std::string format_table(const BenchResult& r) {
              1e3 * r.worker_cpu_seconds / r.audio_seconds,
              r.worker_cpu_seconds > 0 ? 100.0 * r.worker_busy_seconds / r.worker_cpu_seconds : 0.0,
              static_cast<double>(r.worker_passes));
-  o += fmt("  peak RSS %.1f MB, %.1f kB per stream\n", r.peak_rss_mb, r.memory_per_stream_kb);
+  o += fmt("  peak RSS %.1f MB; %.1f kB allocated per stream; heap in ", r.peak_rss_mb, r.memory_per_stream_kb) +
+       (r.huge_page_heap ? "2 MB pages\n" : "4 kB pages\n");
   return o;
 }
 

@@ -1,6 +1,7 @@
 #include "runtime/bench/bench_run.h"
 #include "runtime/rt/platform_stall_probe.h"
 
+#include <malloc.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -18,17 +19,18 @@
 #include "runtime/engine/replay_feeder.h"
 #include "runtime/input_error.h"
 #include "runtime/offline_render.h"
+#include "runtime/rt/huge_page_heap.h"
 #include "runtime/rt/wall_clock.h"
 #include "runtime/voice_pipeline.h"
 
 namespace jali::bench {
 namespace {
 
-double resident_mb() {
-  std::ifstream statm("/proc/self/statm");
-  long size = 0, resident = 0;
-  statm >> size >> resident;
-  return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+// Bytes malloc has handed out and not taken back (heap chunks + mmapped ones). Unlike the
+// resident set it does not hide memory a later run reuses from an earlier one's frees.
+double heap_in_use_kb() {
+  const struct mallinfo2 m = ::mallinfo2();
+  return static_cast<double>(m.uordblks + m.hblkhd) / 1024.0;
 }
 
 double cpu_seconds_now() {
@@ -156,7 +158,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
 
   LoopbackReceiver receiver;
   auto sink = std::make_unique<UdpBenchSink>(receiver.endpoint(), s.profile, s.fps, s.latency_ms);
-  const double rss_before = resident_mb();
+  const double heap_before = heap_in_use_kb();
   engine::EngineConfig ec;
   ec.workers = s.workers;
   // Real-time priority is for meeting deadlines; --max measures throughput, where preempting the
@@ -178,7 +180,8 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
     rs.aligner_lag_seconds = s.aligner_lag_ms / 1000.0;
     replay.push_back(rs);
   }
-  r.memory_per_stream_kb = std::max(0.0, resident_mb() - rss_before) * 1024.0 / s.streams;
+  r.memory_per_stream_kb = std::max(0.0, heap_in_use_kb() - heap_before) / s.streams;
+  r.huge_page_heap = rt::heap_uses_huge_pages();
   engine.add_sink(*sink);
   engine::ReplayConfig rc;
   rc.realtime = s.realtime;

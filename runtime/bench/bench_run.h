@@ -70,7 +70,8 @@ struct BenchResult {
   // On a shared machine the wall figure also measures the other tenants; this one does not.
   double cpu_realtime_factor = 0.0;
   double peak_rss_mb = 0.0;
-  double memory_per_stream_kb = 0.0;
+  double memory_per_stream_kb = 0.0;  // heap allocated building the streams, per stream
+  bool huge_page_heap = false;        // the heap asks for 2 MB pages (rt::heap_uses_huge_pages)
   std::string scheduling;           // Engine::scheduling(): what the priority request got
   // The platform, measured alongside in real time (rt::PlatformStallProbe, FIFO 90, per CPU):
   // wake-ups of a real-time probe later than D / 2, and the misses that overlap one of them or

@@ -10,6 +10,7 @@
 #include "runtime/bench/bench_report.h"
 #include "runtime/bench/hdr_histogram.h"
 #include "runtime/input_error.h"
+#include "runtime/rt/huge_page_heap.h"
 #include "tests/tools/cli_support.h"
 
 using jali::bench::HdrHistogram;
@@ -65,6 +66,9 @@ TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema
   CHECK(j["realtime_factor"].get<double>() > 0.0);
   CHECK(j["cpu_realtime_factor"].get<double>() > 0.0);
   CHECK(j["peak_rss_mb"].get<double>() > 1.0);
+  CHECK(j["memory_per_stream_kb"].get<double>() > 100.0);  // a stream's pipeline, ring and queues
+  // jali runs itself again with glibc's heap in 2 MB pages (runtime/rt/huge_page_heap.h).
+  CHECK(j["huge_page_heap"] == jali::rt::kHugePageHeapSupported);
   CHECK(j["audio_seconds"].get<double>() == Approx(2.0).margin(0.5));
   const json& s = j["settings"];
   CHECK(s["mode"] == "realtime");
@@ -230,4 +234,16 @@ TEST_CASE("bench: --capacity-trials must be at least 1") {
   const auto r = jali::test::run_jali("bench --find-capacity --capacity-trials 0");
   CHECK(r.exit_code != 0);
   CHECK(r.err.find("capacity-trials") != std::string::npos);
+}
+
+TEST_CASE("bench: GLIBC_TUNABLES=glibc.malloc.hugetlb=0 keeps the heap in 4 kB pages") {
+  const char* old = std::getenv("GLIBC_TUNABLES");
+  const std::string kept = old ? old : "";
+  setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=0", 1);
+  const auto r = jali::test::run_jali("bench --seconds 1 --json");
+  if (old) setenv("GLIBC_TUNABLES", kept.c_str(), 1);
+  else unsetenv("GLIBC_TUNABLES");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(json::parse(r.out)["huge_page_heap"] == false);
 }
