@@ -84,7 +84,7 @@ std::string format_table(const BenchResult& r) {
            static_cast<double>(r.deadline_misses), static_cast<double>(r.drops), static_cast<double>(r.datagrams_sent),
            static_cast<double>(r.datagrams_received));
   if (s.realtime)
-    o += fmt("  platform: real-time probe woken up to %.3f ms late, %.0f stall(s) > D/2; misses in a stall or its recovery %.0f, outside %.0f\n",
+    o += fmt("  platform: real-time probe held off the CPU up to %.3f ms, %.0f stall(s) > D/2; misses in a stall or its recovery %.0f, outside %.0f\n",
              r.platform_max_late_ms, static_cast<double>(r.platform_stalls), static_cast<double>(r.explained_misses),
              static_cast<double>(r.deadline_misses - r.explained_misses));
   o += fmt("  audio %.1f s in %.2f s wall; CPU %.0f %% of a core; real-time factor %.1fx per core", r.audio_seconds,

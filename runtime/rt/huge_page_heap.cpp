@@ -48,7 +48,13 @@ void reexec_with_huge_page_heap(char** argv) {
   const std::string before = tunables();
   const std::string value = (before.empty() ? "" : before + ":") + kTunable + "=1";
   if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
-  execv("/proc/self/exe", argv);
+  // The program's own path, not /proc/self/exe, so the process keeps its name (ps, top, perf).
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n > 0) {
+    self[n] = '\0';
+    execv(self, argv);
+  }
   // The exec failed: leave the environment as it was found.
   if (was_set)
     setenv("GLIBC_TUNABLES", before.c_str(), 1);

@@ -31,8 +31,8 @@ inline constexpr bool kHugePageHeapSupported = false;
 bool heap_uses_huge_pages();
 
 // If kHugePageHeapSupported, and unless GLIBC_TUNABLES already says something about glibc.malloc.hugetlb (the user's choice,
-// e.g. =0 to opt out), adds glibc.malloc.hugetlb=1 to it and executes /proc/self/exe with the
-// same arguments. Returns only if nothing was done or the exec failed (the process then runs on
+// e.g. =0 to opt out), adds glibc.malloc.hugetlb=1 to it and executes this program (its path from
+// /proc/self/exe) again with the same arguments. Returns only if nothing was done or the exec failed (the process then runs on
 // in 4 kB pages, as before).
 void reexec_with_huge_page_heap(char** argv);
 

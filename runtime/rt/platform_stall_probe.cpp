@@ -57,21 +57,40 @@ void PlatformStallProbe::start() {
     scheduling_ = scheduling_text(config_.realtime_priority, refused);
 }
 
+namespace {
+
+std::int64_t thread_cpu_ns() noexcept {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+}
+
+}  // namespace
+
+std::optional<PlatformStall> stall_of(const WakeupReading& w, std::int64_t threshold_ns, int cpu) noexcept {
+  if (w.woke_ns - w.expected_ns > threshold_ns) return PlatformStall{cpu, w.expected_ns, w.woke_ns};
+  if (w.cpu_held_ns > threshold_ns) return PlatformStall{cpu, w.woke_ns - w.cpu_held_ns, w.woke_ns};
+  return std::nullopt;
+}
+
 void PlatformStallProbe::run(PerCpu& p) noexcept {
   const auto period = static_cast<std::int64_t>(std::llround(config_.period_seconds * 1e9));
   const auto threshold = static_cast<std::int64_t>(std::llround(config_.stall_threshold_seconds * 1e9));
   std::int64_t next = steady_now_ns() + period;
+  std::int64_t cpu_before = thread_cpu_ns();
   while (!stopping_.load(std::memory_order_acquire)) {
     timespec ts{static_cast<time_t>(next / 1000000000), static_cast<long>(next % 1000000000)};
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
     }
     const std::int64_t now = steady_now_ns();
-    const std::int64_t late = now - next;
+    const std::int64_t cpu_now = thread_cpu_ns();
+    const WakeupReading w{next, now, cpu_now - cpu_before};
+    cpu_before = cpu_now;
     ++p.wakeups;
-    p.max_late_ns = std::max(p.max_late_ns, late);
-    if (late > threshold) {
+    p.max_late_ns = std::max({p.max_late_ns, w.woke_ns - w.expected_ns, w.cpu_held_ns});
+    if (const auto stall = stall_of(w, threshold, p.cpu)) {
       ++p.stall_count;
-      if (p.stalls.size() < p.stalls.capacity()) p.stalls.push_back({p.cpu, next, now});
+      if (p.stalls.size() < p.stalls.capacity()) p.stalls.push_back(*stall);
     }
     next += period;
     if (next < now) next = now + period;  // after a stall, resume the period from now

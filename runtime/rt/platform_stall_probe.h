@@ -13,6 +13,7 @@
 // Threads: start/stop and the accessors on the control thread; accessors after stop().
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <thread>
@@ -25,6 +26,21 @@ struct PlatformStall {
   std::int64_t expected_ns = 0;  // when the probe should have woken (steady_clock)
   std::int64_t woke_ns = 0;      // when it ran
 };
+
+// One wake-up of a probe thread.
+struct WakeupReading {
+  std::int64_t expected_ns = 0;  // when it asked to wake
+  std::int64_t woke_ns = 0;      // when it ran
+  std::int64_t cpu_held_ns = 0;  // CPU time the thread was charged since its previous wake-up
+};
+
+// The stall a wake-up shows, if any. Late by more than the threshold: the CPU was not given
+// back in time, [expected, woke]. Charged more CPU time than the threshold: the thread was
+// current but held (an interrupt, the hypervisor taking the vCPU, a kernel path that would not
+// yield) for that long, just before now, [woke - held, woke]. The second catches a stall that
+// begins right after a wake-up, which the lateness alone shows shortened by a whole period (a
+// 1.9 ms stall every ~1.05 s on the CI VMs read as 0.9 ms late, under the 1 ms threshold).
+std::optional<PlatformStall> stall_of(const WakeupReading& w, std::int64_t threshold_ns, int cpu) noexcept;
 
 struct StallProbeConfig {
   double period_seconds = 0.001;
@@ -47,7 +63,7 @@ class PlatformStallProbe {
   const std::vector<PlatformStall>& stalls() const noexcept { return stalls_; }  // by wake time
   std::uint64_t stall_count() const noexcept { return stall_count_; }           // kept + over max
   std::uint64_t wakeups() const noexcept { return wakeups_; }
-  std::int64_t max_late_ns() const noexcept { return max_late_ns_; }
+  std::int64_t max_late_ns() const noexcept { return max_late_ns_; }  // the longest stall: late or held
   const std::string& scheduling() const noexcept { return scheduling_; }  // as Engine::scheduling()
 
  private:

@@ -109,7 +109,7 @@ void print(const char* what, const LoadResult& r) {
               100.0 * static_cast<double>(r.rss_end - r.rss_warm) / static_cast<double>(r.rss_warm),
               r.scheduling.c_str());
   if (r.stalls > 0 || r.stall_max_ms > 0.0)
-    std::printf("  platform: a real-time probe thread per CPU was woken up to %.3f ms late, %llu stall(s) > 1 ms; "
+    std::printf("  platform: a real-time probe thread per CPU was held off the CPU up to %.3f ms, %llu stall(s) > 1 ms; "
                 "%llu of the %llu deadline misses overlap a stall, %llu do not\n",
                 r.stall_max_ms, static_cast<unsigned long long>(r.stalls),
                 static_cast<unsigned long long>(r.explained_misses),

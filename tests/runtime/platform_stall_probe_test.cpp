@@ -31,6 +31,26 @@ TEST_CASE("a deadline miss is explained by a stall, or its recovery, overlapping
   CHECK(explained_by_stalls(all, {}) == 0);
 }
 
+TEST_CASE("a wake-up shows a stall by its lateness, or by CPU time it was charged but did not use", "[rt][stall]") {
+  const std::int64_t threshold = 1000;
+  // On time, a few units of own work: no stall.
+  CHECK_FALSE(stall_of({10000, 10020, 5}, threshold, 0).has_value());
+  // Late by more than the threshold: the stall is [expected, woke].
+  const auto late = stall_of({10000, 11500, 5}, threshold, 1);
+  REQUIRE(late.has_value());
+  CHECK(late->cpu == 1);
+  CHECK(late->expected_ns == 10000);
+  CHECK(late->woke_ns == 11500);
+  // Held right after the previous wake-up for 1900 while the period was 1000: it reads only 900
+  // late, but the thread was charged 1900 of CPU time: the stall is the 1900 before now.
+  const auto held = stall_of({10000, 10900, 1900}, threshold, 0);
+  REQUIRE(held.has_value());
+  CHECK(held->expected_ns == 10900 - 1900);
+  CHECK(held->woke_ns == 10900);
+  // Exactly at the threshold is not a stall (strictly later / more).
+  CHECK_FALSE(stall_of({10000, 11000, 1000}, threshold, 0).has_value());
+}
+
 TEST_CASE("the stall probe wakes on its period and reports its scheduling", "[rt][stall]") {
   StallProbeConfig c;
   c.period_seconds = 0.001;
