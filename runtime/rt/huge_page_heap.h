@@ -12,7 +12,7 @@
 // program asks, and glibc asks for its heap when the tunable glibc.malloc.hugetlb=1 is set.
 // Tunables are read once, when the process starts, so a program that wants them for itself
 // sets the variable and executes itself again. The cost: resident memory grows to whole huge
-// pages (partly used ones are fully resident), about +40 % at 500 streams.
+// pages (partly used ones are wholly resident).
 //
 // Threads: the main thread, before any other thread exists.
 #include <cstddef>  // defines __GLIBC__ (through <features.h>) before the test below
@@ -26,14 +26,14 @@ inline constexpr bool kHugePageHeapSupported = true;
 inline constexpr bool kHugePageHeapSupported = false;
 #endif
 
-// True if kHugePageHeapSupported and this process's glibc heap was asked for huge pages (GLIBC_TUNABLES holds
-// glibc.malloc.hugetlb=1 or =2).
+// True if kHugePageHeapSupported and this process's glibc heap was asked for huge pages
+// (GLIBC_TUNABLES holds glibc.malloc.hugetlb=1 or =2).
 bool heap_uses_huge_pages();
 
-// If kHugePageHeapSupported, and unless GLIBC_TUNABLES already says something about glibc.malloc.hugetlb (the user's choice,
-// e.g. =0 to opt out), adds glibc.malloc.hugetlb=1 to it and executes this program (its path from
-// /proc/self/exe) again with the same arguments. Returns only if nothing was done or the exec failed (the process then runs on
-// in 4 kB pages, as before).
+// If kHugePageHeapSupported, and unless GLIBC_TUNABLES already says something about
+// glibc.malloc.hugetlb (the user's choice, e.g. =0 to opt out): adds glibc.malloc.hugetlb=1 to
+// it and executes this program (its path from /proc/self/exe) again with the same arguments.
+// Returns only if nothing was done or the exec failed (the process then runs on in 4 kB pages).
 void reexec_with_huge_page_heap(char** argv);
 
 }  // namespace jali::rt
