@@ -23,14 +23,25 @@
 #include "runtime/rt/wall_clock.h"
 #include "runtime/voice_pipeline.h"
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+// The sanitizers' common allocator interface (<sanitizer/allocator_interface.h>, which GCC 12
+// does not install; their runtimes export it).
+extern "C" std::size_t __sanitizer_get_current_allocated_bytes();
+#endif
+
 namespace jali::bench {
 namespace {
 
-// Bytes malloc has handed out and not taken back (heap chunks + mmapped ones). Unlike the
-// resident set it does not hide memory a later run reuses from an earlier one's frees.
+// Bytes the allocator has handed out and not taken back. Unlike the resident set it does not
+// hide memory a later run reuses from an earlier one's frees. A sanitizer build has its own
+// allocator, which glibc's mallinfo2 does not see.
 double heap_in_use_kb() {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  return static_cast<double>(__sanitizer_get_current_allocated_bytes()) / 1024.0;
+#else
   const struct mallinfo2 m = ::mallinfo2();
   return static_cast<double>(m.uordblks + m.hblkhd) / 1024.0;
+#endif
 }
 
 double cpu_seconds_now() {

@@ -6,6 +6,7 @@
 //   build/<dir>/tests/jali_microbench --benchmark_filter='Solver|Sampler|Pipeline|Hdr' --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -123,6 +124,75 @@ void BM_PipelineFrame48k(benchmark::State& state) {
   state.SetLabel("per item = one frame (10 s, 48 kHz, 60 fps, L 40 ms)");
 }
 BENCHMARK(BM_PipelineFrame48k)->Unit(benchmark::kMillisecond);
+
+// One voice of BM_PipelineRoundRobin48k: a pipeline and where it is in the utterance.
+struct RoundRobinVoice {
+  std::unique_ptr<jali::VoicePipeline> pipeline;
+  std::size_t fed = 0, next = 0;
+};
+
+// Serves one voice its next 256-sample block: the phonemes due, the audio, the frames.
+inline void step(RoundRobinVoice& voice, const jali::bench::BenchMaterial& m, std::vector<jali::Frame>& out) {
+  constexpr std::size_t kBlock = 256;
+  const auto& ph = m.speech.phonemes;
+  const double t = static_cast<double>(voice.fed + kBlock) / 48000.0;
+  while (voice.next < ph.size() && ph[voice.next].end.seconds <= t) voice.pipeline->push_phoneme(ph[voice.next++]);
+  voice.pipeline->push_audio(std::span<const float>(m.clip.samples).subspan(voice.fed, kBlock));
+  benchmark::DoNotOptimize(voice.pipeline->pull_frames(out));
+  voice.fed += kBlock;
+}
+
+// step() in the timed loop, not inlined, so that a cache profiler can count the round robin
+// alone: valgrind --tool=cachegrind --cache-sim=yes --toggle-collect='*serve_block*'.
+[[gnu::noinline]] void serve_block(RoundRobinVoice& voice, const jali::bench::BenchMaterial& m,
+                                   std::vector<jali::Frame>& out) {
+  step(voice, m, out);
+}
+
+// Many voices on one thread, as a real-time engine worker serves them: N pipelines, one
+// 256-sample block each in turn (a device period at 48 kHz), phonemes due, frames pulled. Each
+// voice plays the utterance from its own offset (as the bench's phased streams). realtime_x
+// against N = 1 is the price a real-time worker pays for state gone cold between two blocks of
+// a stream, for the whole pipeline (BM_AnalysisRoundRobin48k: the analysis alone).
+void BM_PipelineRoundRobin48k(benchmark::State& state) {
+  const auto voices = static_cast<std::size_t>(state.range(0));
+  const auto m = jali::bench::load_material(kCorpus + "human_alsa_front_left.wav",
+                                            kCorpus + "human_alsa_front_left.TextGrid", 48000, 10.0);
+  constexpr std::size_t kBlock = 256;
+  const std::size_t usable = m.clip.samples.size() / kBlock * kBlock;
+  jali::PipelineConfig config;
+  config.sample_rate = 48000;
+  config.fps = 60.0;
+  config.latency = 0.040;
+  auto restart = [&](RoundRobinVoice& voice) {
+    voice.pipeline = std::make_unique<jali::VoicePipeline>(config);
+    voice.fed = 0;
+    voice.next = 0;
+  };
+  std::vector<jali::Frame> out(64);
+  std::vector<RoundRobinVoice> v(voices);
+  for (std::size_t i = 0; i < voices; ++i) {
+    restart(v[i]);
+    // Bring each voice to its own point of the speech first.
+    const std::size_t offset = usable / voices * i / kBlock * kBlock;
+    while (v[i].fed < offset) step(v[i], m, out);
+  }
+  std::int64_t blocks = 0;
+  for (auto _ : state) {
+    for (RoundRobinVoice& voice : v) {
+      if (voice.fed + kBlock > usable) {
+        state.PauseTiming();
+        restart(voice);
+        state.ResumeTiming();
+      }
+      serve_block(voice, m, out);
+      ++blocks;
+    }
+  }
+  const double stream_seconds = static_cast<double>(blocks) * kBlock / 48000.0;
+  state.counters["realtime_x"] = benchmark::Counter(stream_seconds, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PipelineRoundRobin48k)->Arg(1)->Arg(16)->Arg(128)->Arg(512)->Unit(benchmark::kMicrosecond);
 
 void BM_HdrRecord(benchmark::State& state) {
   jali::bench::HdrHistogram h;
