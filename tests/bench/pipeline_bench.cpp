@@ -143,7 +143,8 @@ inline void step(RoundRobinVoice& voice, const jali::bench::BenchMaterial& m, st
 }
 
 // step() in the timed loop, not inlined, so that a cache profiler can count the round robin
-// alone: valgrind --tool=cachegrind --cache-sim=yes --toggle-collect='*serve_block*'.
+// alone: valgrind --tool=callgrind --cache-sim=yes --toggle-collect='*serve_block*' (this
+// valgrind's cachegrind has no --toggle-collect).
 [[gnu::noinline]] void serve_block(RoundRobinVoice& voice, const jali::bench::BenchMaterial& m,
                                    std::vector<jali::Frame>& out) {
   step(voice, m, out);
