@@ -94,25 +94,7 @@ RenderResult render_aligned_speech(const AudioClip& clip, const AlignedSpeech& s
 
   // Frames: the streaming pipeline fed the whole file, phonemes a few seconds ahead of the audio.
   VoicePipeline pipeline(config);
-  PhonemesAhead phonemes(pipeline, speech.phonemes);
-  std::vector<Frame> scratch(512);
-  auto drain = [&] {
-    for (std::size_t n; (n = pipeline.pull_frames(scratch)) > 0;)
-      r.frames.insert(r.frames.end(), scratch.begin(), scratch.begin() + static_cast<long>(n));
-  };
-  std::span<const float> rest(clip.samples);
-  std::size_t fed = 0;
-  while (!rest.empty()) {
-    const auto block = rest.first(std::min(rest.size(), kBlock));
-    fed += block.size();
-    phonemes.audio_until(static_cast<double>(fed) / clip.sample_rate);
-    pipeline.push_audio(block);
-    rest = rest.subspan(block.size());
-    drain();
-  }
-  phonemes.all();
-  pipeline.finish();
-  drain();
+  stream_complete(pipeline, clip.samples, clip.sample_rate, speech.phonemes, kBlock, r.frames);
   r.counters = pipeline.counters();
   for (const Frame& f : r.frames) {
     r.mean_ja += f.ja;

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <limits>
 #include <span>
+#include <vector>
 
 #include "coarticulation/phoneme.h"
 #include "runtime/voice_pipeline.h"
@@ -37,5 +38,11 @@ class PhonemesAhead {
   std::span<const PhonemeEvent> phonemes_;
   std::size_t next_ = 0;
 };
+
+// Streams a complete utterance through `pipeline` (at `sample_rate`): its audio in blocks of
+// `block` samples, its phonemes PhonemesAhead, then finish(); appends every frame to `frames`.
+// What an offline render and a synthesized utterance both do.
+void stream_complete(VoicePipeline& pipeline, std::span<const float> audio, int sample_rate,
+                     std::span<const PhonemeEvent> phonemes, std::size_t block, std::vector<Frame>& frames);
 
 }  // namespace jali

@@ -2,31 +2,15 @@
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
-#include <optional>
 #include <string>
 
 #include "runtime/rt/huge_page_heap.h"
+#include "tests/scoped_env.h"
 
 namespace {
 
-// Sets GLIBC_TUNABLES for the scope and puts the old value back (the variable only matters
-// to glibc at a process's start, so changing it here changes nothing but what is read).
-class TunablesFor {
- public:
-  explicit TunablesFor(const char* value) {
-    if (const char* old = std::getenv("GLIBC_TUNABLES")) old_ = old;
-    setenv("GLIBC_TUNABLES", value, 1);
-  }
-  ~TunablesFor() {
-    if (old_) setenv("GLIBC_TUNABLES", old_->c_str(), 1);
-    else unsetenv("GLIBC_TUNABLES");
-  }
- private:
-  std::optional<std::string> old_;
-};
-
 bool reads(const char* tunables) {
-  TunablesFor t(tunables);
+  jali::test::ScopedEnv t("GLIBC_TUNABLES", tunables);
   return jali::rt::heap_uses_huge_pages();
 }
 
@@ -47,7 +31,9 @@ TEST_CASE("huge page heap: glibc.malloc.hugetlb is read wherever it stands in GL
 TEST_CASE("huge page heap: a process that already has the setting is not executed again") {
   // With the tunable present (here: off), reexec_with_huge_page_heap returns at once; were it
   // to exec, this test process would be replaced and the run would never finish.
-  TunablesFor t("glibc.malloc.hugetlb=0");
+  // (GLIBC_TUNABLES only matters to glibc at a process's start: setting it here changes nothing
+  // but what is read.)
+  jali::test::ScopedEnv t("GLIBC_TUNABLES", "glibc.malloc.hugetlb=0");
   char arg0[] = "runtime_tests";
   char* argv[] = {arg0, nullptr};
   jali::rt::reexec_with_huge_page_heap(argv);

@@ -11,6 +11,7 @@
 #include "runtime/bench/hdr_histogram.h"
 #include "runtime/input_error.h"
 #include "runtime/rt/huge_page_heap.h"
+#include "tests/scoped_env.h"
 #include "tests/tools/cli_support.h"
 
 using jali::bench::HdrHistogram;
@@ -237,12 +238,8 @@ TEST_CASE("bench: --capacity-trials must be at least 1") {
 }
 
 TEST_CASE("bench: GLIBC_TUNABLES=glibc.malloc.hugetlb=0 keeps the heap in 4 kB pages") {
-  const char* old = std::getenv("GLIBC_TUNABLES");
-  const std::string kept = old ? old : "";
-  setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=0", 1);
+  const jali::test::ScopedEnv off("GLIBC_TUNABLES", "glibc.malloc.hugetlb=0");
   const auto r = jali::test::run_jali("bench --seconds 1 --json");
-  if (old) setenv("GLIBC_TUNABLES", kept.c_str(), 1);
-  else unsetenv("GLIBC_TUNABLES");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(json::parse(r.out)["huge_page_heap"] == false);
