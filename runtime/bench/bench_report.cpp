@@ -46,7 +46,8 @@ nlohmann::json to_json(const BenchResult& r) {
   j["huge_page_heap"] = r.huge_page_heap;
   j["scheduling"] = r.scheduling;
   j["worker_load"] = {{"busy_seconds", r.worker_busy_seconds}, {"cpu_seconds", r.worker_cpu_seconds},
-                      {"passes", r.worker_passes},
+                      {"passes", r.worker_passes}, {"helped_services", r.helped_services},
+                      {"deferred_services", r.deferred_services},
                       {"cpu_ms_per_stream_second", r.audio_seconds > 0 ? 1e3 * r.worker_cpu_seconds / r.audio_seconds : 0.0}};
   j["platform"] = {{"stalls", r.platform_stalls}, {"max_late_ms", r.platform_max_late_ms},
                    {"explained_misses", r.explained_misses},
@@ -54,7 +55,7 @@ nlohmann::json to_json(const BenchResult& r) {
   j["settings"] = {{"seconds", s.seconds}, {"latency_ms", s.latency_ms}, {"fps", s.fps}, {"rate", s.rate},
                    {"profile", s.profile}, {"mode", s.realtime ? "realtime" : "max"},
                    {"deadline_ms", s.deadline_ms}, {"aligner_lag_ms", s.aligner_lag_ms},
-                   {"block", s.block}, {"feeder_tick_ms", s.feeder_tick_ms},
+                   {"block", s.block}, {"feeder_tick_ms", s.feeder_tick_ms}, {"steal_after_ms", s.steal_after_ms},
                    {"rt_priority", s.realtime_priority}, {"in_phase", s.in_phase}, {"capacity_trials", s.capacity_trials}, {"material", r.material},
                    {"cores", std::thread::hardware_concurrency()}};
   return j;
@@ -92,10 +93,12 @@ std::string format_table(const BenchResult& r) {
   o += s.realtime ? " (paced: not a throughput figure)\n"
                   : fmt("; %.1fx per CPU second (all threads)\n", r.cpu_realtime_factor);
   if (r.audio_seconds > 0)
-    o += fmt("  workers: CPU %.3f ms per stream-second, %.0f %% of it servicing streams; %.0f wake-ups\n",
+    o += fmt("  workers: CPU %.3f ms per stream-second, %.0f %% of it servicing streams; %.0f wake-ups; "
+             "%.0f services helped a held peer (%.0f put off)\n",
              1e3 * r.worker_cpu_seconds / r.audio_seconds,
              r.worker_cpu_seconds > 0 ? 100.0 * r.worker_busy_seconds / r.worker_cpu_seconds : 0.0,
-             static_cast<double>(r.worker_passes));
+             static_cast<double>(r.worker_passes), static_cast<double>(r.helped_services),
+             static_cast<double>(r.deferred_services));
   o += fmt("  peak RSS %.1f MB; %.1f kB allocated per stream; heap in ", r.peak_rss_mb, r.memory_per_stream_kb) +
        (r.huge_page_heap ? "2 MB pages\n" : "4 kB pages\n");
   return o;

@@ -87,6 +87,7 @@ void validate(const BenchSettings& s) {
   if (!(s.fps >= 1.0 && s.fps <= 1000.0)) throw InputError("--fps must be in 1..1000");
   if (s.rate < 8000 || s.rate > 192000) throw InputError("--rate must be in 8000..192000 Hz");
   if (s.block < 1) throw InputError("--block must be >= 1");
+  if (!(s.steal_after_ms >= 0.0 && s.steal_after_ms <= 1000.0)) throw InputError("--steal-after must be in 0..1000 ms");
   if (!(s.feeder_tick_ms >= 0.0 && s.feeder_tick_ms <= 100.0)) throw InputError("--feeder-tick must be in 0..100 ms");
   if (s.realtime_priority < 0 || s.realtime_priority > 99) throw InputError("--rt-priority must be in 0..99");
 }
@@ -175,6 +176,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   // Real-time priority is for meeting deadlines; --max measures throughput, where preempting the
   // feeder at every block only adds context switches (measured: 880x -> 580-660x per core).
   ec.realtime_priority = s.realtime ? s.realtime_priority : 0;
+  ec.steal_after_seconds = s.steal_after_ms / 1000.0;
   engine::Engine engine(ec);
   std::vector<engine::ReplayStream> replay;
   const PhasedMaterial phases = phase_streams(m, s.streams, s.in_phase);
@@ -232,6 +234,8 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
     r.worker_busy_seconds += static_cast<double>(w.busy_ns) * 1e-9;
     r.worker_cpu_seconds += static_cast<double>(w.cpu_ns) * 1e-9;
     r.worker_passes += w.passes;
+    r.helped_services += w.helped_services;
+    r.deferred_services += w.deferred_services;
   }
   r.wall_seconds = std::chrono::duration<double>(t1 - t0).count();
   r.cpu_seconds = cpu_seconds_now() - cpu0;

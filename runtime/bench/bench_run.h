@@ -29,6 +29,9 @@ struct BenchSettings {
   // Real time: SCHED_FIFO priority of the engine's workers (sinks one below, feeder one above);
   // 0 = normal scheduling. --max runs at normal priority.
   int realtime_priority = 50;
+  // Work stealing (EngineConfig::steal_after_seconds): a worker helps a peer whose streams have
+  // waited this long; 0 = never (to measure what it gains).
+  double steal_after_ms = 0.5;
   // --find-capacity: a trial passes with zero drops and no deadline miss outside a platform
   // stall (the default: on a shared host the stalls are the neighbours'), or, strict, zero misses.
   bool strict_misses = false;
@@ -83,6 +86,8 @@ struct BenchResult {
   double worker_busy_seconds = 0.0;
   double worker_cpu_seconds = 0.0;
   std::uint64_t worker_passes = 0;
+  std::uint64_t helped_services = 0;    // services of a peer's streams (work stealing)
+  std::uint64_t deferred_services = 0;  // services put off while the stream was on a peer
 };
 
 // The per-frame compute probe: one VoicePipeline on this thread, fed exactly up to each frame's

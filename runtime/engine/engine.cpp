@@ -74,6 +74,12 @@ void Engine::start() {
                                                       *impl_->inboxes[static_cast<std::size_t>(i)],
                                                       impl_->finished_signal));
   }
+  for (auto& worker : impl_->workers) {
+    std::vector<Worker*> peers;
+    for (auto& other : impl_->workers)
+      if (other != worker) peers.push_back(other.get());
+    worker->set_peers(std::move(peers), impl_->config.steal_after_seconds);
+  }
   impl_->started = true;
   for (auto& r : impl_->runners) r->start();
   for (auto& worker : impl_->workers) worker->start();

@@ -14,14 +14,21 @@
 //
 // Threads: add_slot() on the control thread before any mark(); mark() from any thread (never
 // allocates, locks or blocks: one fetch_or, plus a semaphore post only when the worker sleeps);
-// wait()/take() on the owning worker only.
+// wait() on the owning worker only; take() on the owner or on a worker helping it (work
+// stealing: each marked slot goes to exactly one of them, whichever exchanges its word first).
+//
+// Work stealing needs to know when the owner has stopped taking: pending_since_ns() is the
+// steady-clock time of the first mark after the last take (0: nothing marked since). A worker
+// whose CPU the host holds, or that is deep in a long pass, leaves it growing.
 #include <atomic>
 #include <bit>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 
 #include "runtime/engine/wakeup.h"
+#include "runtime/rt/wall_clock.h"
 
 namespace jali::engine {
 
@@ -45,18 +52,24 @@ class ReadyStreams {
 
   // Any thread.
   void mark(std::uint32_t slot) noexcept {
-    const std::uint64_t bit = std::uint64_t{1} << (slot % 64);
-    if ((bits_[slot / 64].fetch_or(bit, std::memory_order_acq_rel) & bit) == 0) bell_.ring();
+    if (set_bit(slot)) bell_.ring();
   }
+  // The owner, for a slot it could not serve this pass (a helper was serving it): marked again
+  // without ringing, so the owner does not spin on its own doorbell; it retries on a short timed
+  // wait instead (Worker::run).
+  void remark(std::uint32_t slot) noexcept { set_bit(slot); }
   // Any thread: wakes the worker without marking a stream (stop).
   void ring() noexcept { bell_.ring(); }
 
   // Worker: sleeps until something was marked or rung.
   void wait() noexcept { bell_.wait(); }
+  // Worker: as wait(), giving up after `timeout`.
+  void wait_for(std::chrono::microseconds timeout) noexcept { bell_.wait_for(timeout); }
   // Worker: calls fn(slot) for every slot marked since the last take, in slot order, clearing
   // the marks first (a stream marked again while fn runs is taken by the next pass).
   template <typename Fn>
   void take(Fn&& fn) noexcept {
+    pending_since_ns_.store(0, std::memory_order_relaxed);
     for (std::size_t w = 0; w < words_; ++w) {
       if (bits_[w].load(std::memory_order_relaxed) == 0) continue;
       std::uint64_t marked = bits_[w].exchange(0, std::memory_order_acq_rel);
@@ -68,13 +81,30 @@ class ReadyStreams {
     }
   }
 
+  // Any thread: when the first mark since the last take landed (steady clock, ns), 0 if none.
+  // May read a little early or late (a mark racing a take): it steers helping, not correctness.
+  std::int64_t pending_since_ns() const noexcept { return pending_since_ns_.load(std::memory_order_relaxed); }
+
  private:
+  // True if the bit was clear (the caller rings). The first mark after a take notes the time:
+  // one clock read per owner pass at most, not one per mark.
+  bool set_bit(std::uint32_t slot) noexcept {
+    const std::uint64_t bit = std::uint64_t{1} << (slot % 64);
+    if ((bits_[slot / 64].fetch_or(bit, std::memory_order_acq_rel) & bit) != 0) return false;
+    if (pending_since_ns_.load(std::memory_order_relaxed) == 0) {
+      std::int64_t none = 0;
+      pending_since_ns_.compare_exchange_strong(none, rt::steady_now_ns(), std::memory_order_relaxed);
+    }
+    return true;
+  }
+
   std::unique_ptr<std::atomic<std::uint64_t>[]> bits_;
   std::size_t words_ = 0;
   std::size_t slots_ = 0;
   // Short spin before sleeping: a worker woken once per device period gains nothing from
   // burning its core for the 10 000-iteration default, and its neighbours (sink, feeder) lose.
   Wakeup bell_{kWorkerSpins};
+  std::atomic<std::int64_t> pending_since_ns_{0};
   static constexpr int kWorkerSpins = 256;
 };
 

@@ -29,6 +29,11 @@ struct EngineConfig {
   // that worker (at least 1024). A sink that stalls longer loses frames (counted), nothing else.
   double sink_queue_seconds = 2.0;
   std::size_t audio_chunk_frames = 1024;  // worker scratch: samples popped per pipeline push at most
+  // Work stealing: a worker whose streams have waited this long without it taking them (its CPU
+  // held by the host or another thread, or a long pass) is helped by the others; <= 0: never.
+  // A quarter of the default 2 ms deadline: early enough to save the frame, late enough that a
+  // worker in an ordinary pass keeps its streams (and their state in its core's caches).
+  double steal_after_seconds = 0.0005;
 };
 
 }  // namespace jali::engine

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 
 #include "runtime/phonemes_ahead.h"
 #include "runtime/rt/realtime_scope.h"
@@ -17,6 +19,9 @@ namespace jali::engine {
 
 namespace {
 constexpr std::size_t kFrameScratch = 64;
+// How soon a worker retries a stream it had to put off (busy on a helper, or its frames from the
+// helper not yet taken by the sinks): the helper's service is microseconds.
+constexpr std::chrono::microseconds kRetry{100};
 
 PipelineConfig with_id(PipelineConfig c, std::uint32_t id) {
   c.stream_id = id;
@@ -56,8 +61,17 @@ Worker::Worker(int index, std::vector<EngineStream*> streams, std::vector<sinks:
       throw std::logic_error("Worker: stream slots do not match the inbox");
     streams_[slot] = s;
   }
-  for (EngineStream* s : streams_)
+  for (EngineStream* s : streams_) {
     if (s == nullptr) throw std::logic_error("Worker: an inbox slot has no stream");
+    s->last_producer = index_;
+    s->sink_marks.assign(sinks_.size(), 0);
+  }
+}
+
+void Worker::set_peers(std::vector<Worker*> peers, double steal_after_seconds) {
+  if (thread_.joinable()) throw std::logic_error("Worker::set_peers: already running");
+  peers_ = std::move(peers);
+  steal_after_ns_ = steal_after_seconds > 0.0 ? std::llround(steal_after_seconds * 1e9) : 0;
 }
 
 Worker::~Worker() { stop(); }
@@ -80,30 +94,95 @@ void Worker::stop() noexcept {
 }
 
 void Worker::run() noexcept {
+  bool retry = false;  // a stream was put off: look again soon even if nothing rings
+  bool watch = false;  // a peer has marks waiting: look again before they count as stuck
   for (;;) {
-    inbox_.wait();
+    if (retry || watch) {
+      inbox_.wait_for(retry ? kRetry : std::chrono::microseconds(steal_after_ns_ / 1000));
+    } else {
+      inbox_.wait();
+    }
     const bool stopping = stopping_.load(std::memory_order_acquire);
     {
       rt::RealtimeScope scope;
       const std::int64_t begin = rt::steady_now_ns();
-      inbox_.take([this](std::uint32_t slot) { service(*streams_[slot]); });
-      announce_frames();
-      if (stopping) {
-        // Whatever input is still open ends now, with what it has.
+      retry = false;
+      inbox_.take([this, &retry](std::uint32_t slot) {
+        if (try_service(*streams_[slot])) return;
+        inbox_.remark(slot);
+        ++load_.deferred_services;
+        retry = true;
+      });
+      watch = false;
+      if (steal_after_ns_ > 0 && !stopping) {
         const std::int64_t now = rt::steady_now_ns();
-        for (EngineStream* s : streams_)
-          if (!s->finished) finish(*s, now);
-        announce_frames();
+        help_peers(now);
+        watch = peer_waiting(now);
       }
+      announce_frames();
       load_.busy_ns += rt::steady_now_ns() - begin;
       ++load_.passes;
     }
     if (stopping) {
+      // Whatever input is still open ends now, with what it has.
+      for (EngineStream* s : streams_) finish_at_stop(*s);
+      announce_frames();
       timespec cpu{};
       if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu) == 0) load_.cpu_ns = cpu.tv_sec * 1'000'000'000LL + cpu.tv_nsec;
       return;
     }
   }
+}
+
+bool Worker::frames_in_order_from_here(const EngineStream& s) const noexcept {
+  if (s.last_producer == index_) return true;
+  for (std::size_t k = 0; k < sinks_.size(); ++k)
+    if (!sinks_[k]->taken(s.last_producer, s.sink_marks[k])) return false;
+  return true;
+}
+
+bool Worker::try_service(EngineStream& s) noexcept {
+  if (s.busy.exchange(true, std::memory_order_acquire)) return false;
+  const bool ok = frames_in_order_from_here(s);
+  if (ok) service(s);
+  s.busy.store(false, std::memory_order_release);
+  return ok;
+}
+
+void Worker::help_peers(std::int64_t now) noexcept {
+  for (Worker* peer : peers_) {
+    const std::int64_t since = peer->inbox_.pending_since_ns();
+    if (since == 0 || now - since < steal_after_ns_ || peer->stopping_.load(std::memory_order_acquire)) continue;
+    peer->inbox_.take([this, peer](std::uint32_t slot) {
+      if (try_service(*peer->streams_[slot])) {
+        ++load_.helped_services;
+      } else {
+        peer->inbox_.mark(slot);  // the owner is on it, or the frames are not taken yet: its turn
+      }
+    });
+  }
+}
+
+bool Worker::peer_waiting(std::int64_t now) const noexcept {
+  for (const Worker* peer : peers_) {
+    const std::int64_t since = peer->inbox_.pending_since_ns();
+    if (since != 0 && now - since < steal_after_ns_) return true;
+  }
+  return false;
+}
+
+// Not real time (the engine is stopping): waits for a helper still on the stream, and for the
+// sinks to take the frames it queued, then ends the stream.
+void Worker::finish_at_stop(EngineStream& s) noexcept {
+  for (;;) {
+    if (!s.busy.exchange(true, std::memory_order_acquire)) {
+      if (frames_in_order_from_here(s)) break;
+      s.busy.store(false, std::memory_order_release);
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
+  }
+  if (!s.finished) finish(s, rt::steady_now_ns());
+  s.busy.store(false, std::memory_order_release);
 }
 
 void Worker::take_phonemes(EngineStream& s) noexcept {
@@ -251,6 +330,8 @@ void Worker::emit(EngineStream& s) noexcept {
         if (!sink->try_push(index_, f)) ++dropped;
     }
     frames_unannounced_ = true;
+    s.last_producer = index_;
+    for (std::size_t k = 0; k < sinks_.size(); ++k) s.sink_marks[k] = sinks_[k]->queued(index_);
     auto& c = s.counters;
     c.frames.store(c.frames.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
     c.deadline_misses.store(c.deadline_misses.load(std::memory_order_relaxed) + misses,

@@ -11,6 +11,13 @@
 // computed from exactly the same input whatever the block sizes; released frames are stamped (audio arrival, emit), checked against the deadline
 // and offered to every sink's queue. Nothing in that path allocates, locks or blocks; the thread
 // sleeps only on its doorbell.
+//
+// Work stealing: after its own pass, a worker looks at its peers' inboxes; one whose marks have
+// waited longer than EngineConfig::steal_after_seconds (its CPU held by the host, or a long pass)
+// gets help: the helper takes the marked slots and services those streams itself. A stream is
+// serviced by one worker at a time (EngineStream::busy, a try-lock: whoever cannot take it marks
+// it again instead of waiting), and a worker services a stream only once every frame the previous
+// one queued for it has been taken by the sinks (SinkRunner::taken), so frames leave in order.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -56,8 +63,8 @@ struct StreamCounters {
   LatencyHistogram latency;
 };
 
-// Everything of one stream. Built on the control thread; after start() only its worker touches
-// the pipeline, clock and held list.
+// Everything of one stream. Built on the control thread; after start() only the worker holding
+// `busy` touches the pipeline, clock, held list and counters (its owner, or a peer helping it).
 struct EngineStream {
   EngineStream(std::uint32_t id, const StreamConfig& config, int worker, ReadyStreams& worker_inbox);
 
@@ -78,6 +85,12 @@ struct EngineStream {
   std::uint64_t frames_out = 0;    // frames pulled from the pipeline so far (= next frame index)
   std::int64_t arrival_ns = 0;     // arrival of the audio being pushed
   bool finished = false;
+
+  // Who may service it: acquire to take the stream over, release when done, so the next worker
+  // to take it sees everything the last one wrote.
+  std::atomic<bool> busy{false};
+  int last_producer = 0;                 // the worker that queued its latest frames
+  std::vector<std::uint64_t> sink_marks;  // per sink: that worker's SinkRunner::queued() after them
 };
 
 class Worker {
@@ -89,6 +102,10 @@ class Worker {
   ~Worker();
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
+
+  // Control thread, before start(): the workers this one may help (work stealing), and after
+  // how long a peer's waiting marks count as stuck (<= 0: never help).
+  void set_peers(std::vector<Worker*> peers, double steal_after_seconds);
 
   void start();
   // Control thread, after start(): SCHED_FIFO at `priority`; "" or why not (rt::set_fifo_priority).
@@ -105,6 +122,13 @@ class Worker {
 
  private:
   void run() noexcept;
+  // Services `s` if this worker may now (not busy elsewhere, its earlier frames taken by the
+  // sinks); false if not (the caller marks it again).
+  bool try_service(EngineStream& s) noexcept;
+  bool frames_in_order_from_here(const EngineStream& s) const noexcept;
+  void help_peers(std::int64_t now) noexcept;
+  bool peer_waiting(std::int64_t now) const noexcept;  // a peer has marks, none stuck yet
+  void finish_at_stop(EngineStream& s) noexcept;
   void service(EngineStream& s) noexcept;
   void take_phonemes(EngineStream& s) noexcept;
   void take_controls(EngineStream& s) noexcept;
@@ -128,6 +152,8 @@ class Worker {
   Wakeup& finished_signal_;
   WorkerLoad load_;  // worker-written; read after join
   bool frames_unannounced_ = false;  // emit() queued frames no sink has been rung for
+  std::vector<Worker*> peers_;
+  std::int64_t steal_after_ns_ = 0;  // 0: no helping
   std::atomic<bool> stopping_{false};
   std::thread thread_;
 };

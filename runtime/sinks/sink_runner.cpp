@@ -87,6 +87,14 @@ bool SinkRunner::try_push(int producer, const Frame& frame) noexcept {
 
 void SinkRunner::notify() noexcept { wake_->bell.ring(); }
 
+std::uint64_t SinkRunner::queued(int producer) const noexcept {
+  return queues_[static_cast<std::size_t>(producer)]->tail_.load(std::memory_order_relaxed);
+}
+
+bool SinkRunner::taken(int producer, std::uint64_t count) const noexcept {
+  return queues_[static_cast<std::size_t>(producer)]->head_.load(std::memory_order_acquire) >= count;
+}
+
 std::optional<std::string> SinkRunner::error() const {
   if (!failed_.load(std::memory_order_acquire)) return std::nullopt;
   return error_;

@@ -42,6 +42,16 @@ class SinkRunner {
   // Any producer: wakes the sink thread (call once after a batch of try_push).
   void notify() noexcept;
 
+  // Frame order across producers. The sink thread drains its queues one after another, so two
+  // frames of one stream queued by two workers could be written out of order. A worker that
+  // takes a stream over from another (work stealing) first checks that the sink thread has
+  // taken every frame the other queued for it: queued() after its last push, taken() since.
+  // Producer `producer` only: frames it has queued so far.
+  std::uint64_t queued(int producer) const noexcept;
+  // Any thread: true once the sink thread has taken the first `count` frames of `producer`'s
+  // queue (taken frames are written, or dropped and counted, before any frame queued later).
+  bool taken(int producer, std::uint64_t count) const noexcept;
+
   std::uint64_t written_frames() const noexcept { return written_.load(std::memory_order_relaxed); }
   std::uint64_t dropped_frames() const noexcept { return dropped_.load(std::memory_order_relaxed); }
   // The sink's error message, once it failed (read after stop()).

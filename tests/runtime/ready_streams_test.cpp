@@ -105,3 +105,61 @@ TEST_CASE("ready streams: every hand-over from many threads wakes the worker (no
               static_cast<unsigned long long>(passes));
   CHECK(passes <= kExpected);
 }
+
+TEST_CASE("ready streams: pending_since_ns is the first mark since the last take", "[engine][ready]") {
+  ReadyStreams r;
+  for (int i = 0; i < 3; ++i) r.add_slot();
+  CHECK(r.pending_since_ns() == 0);
+  const std::int64_t before = jali::rt::steady_now_ns();
+  r.mark(2);
+  const std::int64_t first = r.pending_since_ns();
+  CHECK(first >= before);
+  CHECK(first <= jali::rt::steady_now_ns());
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  r.mark(0);  // a later mark does not move it: the oldest waiting mark is what counts
+  CHECK(r.pending_since_ns() == first);
+  CHECK(taken(r) == std::vector<std::uint32_t>{0, 2});
+  CHECK(r.pending_since_ns() == 0);
+}
+
+TEST_CASE("ready streams: remark is taken by the next pass but does not ring", "[engine][ready]") {
+  ReadyStreams r;
+  for (int i = 0; i < 2; ++i) r.add_slot();
+  r.remark(1);
+  CHECK(r.pending_since_ns() != 0);  // a helper can still see it waiting
+  const auto t0 = std::chrono::steady_clock::now();
+  r.wait_for(std::chrono::milliseconds(20));  // nothing rang: times out
+  CHECK(std::chrono::steady_clock::now() - t0 >= std::chrono::milliseconds(15));
+  CHECK(taken(r) == std::vector<std::uint32_t>{1});
+}
+
+TEST_CASE("ready streams: an owner and a helper taking at once get each mark exactly once", "[engine][ready]") {
+  constexpr int kSlots = 200, kRounds = 2000;
+  ReadyStreams r;
+  for (int i = 0; i < kSlots; ++i) r.add_slot();
+  std::vector<std::atomic<int>> seen(kSlots);
+  std::atomic<bool> done{false};
+  auto taker = [&] {
+    while (!done.load()) r.take([&](std::uint32_t slot) { seen[slot].fetch_add(1); });
+    r.take([&](std::uint32_t slot) { seen[slot].fetch_add(1); });
+  };
+  std::thread owner(taker), helper(taker);
+  std::vector<int> marked(kSlots, 0);
+  // A lost mark would leave its slot waiting: give up after 10 s (the CHECKs below then fail).
+  const auto limit = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  auto wait_taken = [&](std::size_t slot) {
+    while (seen[slot].load() < marked[slot] && std::chrono::steady_clock::now() < limit) std::this_thread::yield();
+  };
+  for (int round = 0; round < kRounds; ++round) {
+    const auto slot = static_cast<std::size_t>((round * 37) % kSlots);
+    wait_taken(slot);  // one mark at a time per slot, so every mark is one service
+    r.mark(static_cast<std::uint32_t>(slot));
+    ++marked[slot];
+  }
+  for (std::size_t i = 0; i < kSlots; ++i) wait_taken(i);
+  done = true;
+  r.ring();
+  owner.join();
+  helper.join();
+  for (int i = 0; i < kSlots; ++i) CHECK(seen[static_cast<std::size_t>(i)].load() == marked[static_cast<std::size_t>(i)]);
+}

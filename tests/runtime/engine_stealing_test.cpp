@@ -1,0 +1,113 @@
+// Work stealing: when a worker cannot take its streams (here: it is deep in one long service, as
+// if its CPU were held), its peer services them. The frames must be the same as without help,
+// complete, and in order at the sink, although two workers queued them.
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include "engine_test_support.h"
+#include "runtime/rt/wall_clock.h"
+
+using namespace jali;
+using namespace jali::test;
+
+namespace {
+
+struct StealingRun {
+  std::vector<std::vector<Frame>> frames;  // per light stream
+  std::vector<sinks::StreamCheck> checks;
+  std::vector<engine::WorkerLoad> loads;
+  engine::EngineStats stats;
+};
+
+// Two workers. Stream 0 (worker 0) gets bursts of seconds of audio at once: worker 0 then spends
+// milliseconds in one service. Streams 1 (worker 1) and 2, 3 (worker 0) play `u` in real time.
+StealingRun run_with_heavy_neighbour(const Utterance& u, double steal_after_seconds) {
+  engine::EngineConfig ec;
+  ec.workers = 2;
+  ec.steal_after_seconds = steal_after_seconds;
+  sinks::MemorySink sink;
+  engine::Engine e(ec);
+  auto config = [&](int worker, double ring_seconds) {
+    engine::StreamConfig sc;
+    sc.pipeline.sample_rate = u.clip.sample_rate;
+    sc.pipeline.fps = 60.0;
+    sc.pipeline.stats = StatsMode::Running;
+    sc.pipeline.latency = VoicePipeline(sc.pipeline).horizon();
+    sc.worker = worker;
+    sc.ring_seconds = ring_seconds;
+    return sc;
+  };
+  constexpr double kBurstSeconds = 12.0;
+  constexpr int kBursts = 6;
+  const auto heavy = e.add_stream(config(0, kBurstSeconds * kBursts + 1.0));
+  std::vector<engine::ReplayStream> replay;
+  for (int worker : {1, 0, 0}) replay.push_back(aligned_replay(e.input(e.add_stream(config(worker, 1.0))), u));
+  e.add_sink(sink);
+  engine::ReplayConfig rc;
+  rc.realtime = true;
+  engine::ReplayFeeder feeder(std::move(replay), rc);
+  e.start();
+  feeder.start();
+  // The bursts, spread over the light streams' playing time: the utterance again and again.
+  const auto burst_frames = static_cast<std::size_t>(kBurstSeconds * u.clip.sample_rate);
+  std::vector<float> burst(burst_frames);
+  for (std::size_t i = 0; i < burst_frames; ++i) burst[i] = u.clip.samples[i % u.clip.samples.size()];
+  const double play_seconds = static_cast<double>(u.clip.samples.size()) / u.clip.sample_rate;
+  std::uint64_t first = 0;
+  for (int b = 0; b < kBursts; ++b) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(0.8 * play_seconds / kBursts));
+    for (std::size_t at = 0; at < burst_frames; at += 4096) {
+      const std::size_t n = std::min<std::size_t>(4096, burst_frames - at);
+      REQUIRE(e.input(heavy).push_audio(std::span<const float>(burst).subspan(at, n), first, rt::steady_now_ns()));
+      first += n;
+    }
+  }
+  e.input(heavy).end_of_input(rt::steady_now_ns());
+  feeder.join();
+  REQUIRE(e.wait_finished(std::chrono::seconds(120)));
+  e.stop();
+  StealingRun run;
+  run.stats = e.stats();
+  run.loads = e.worker_loads();
+  for (std::uint32_t id = 1; id <= 3; ++id) {
+    run.frames.push_back(sink.frames(id));
+    run.checks.push_back(sink.check(id));
+  }
+  return run;
+}
+
+}  // namespace
+
+TEST_CASE("work stealing: a worker stuck in a long service has its streams served by its peer, "
+          "unchanged and in order", "[engine][stealing]") {
+  const Utterance u = load_utterance("human_alsa_front_left");
+  const std::vector<Frame> offline = offline_frames(u);
+  for (const double steal_after : {0.0005, 0.0}) {
+    INFO("steal after " << steal_after << " s");
+    const StealingRun run = run_with_heavy_neighbour(u, steal_after);
+    for (std::size_t i = 0; i < run.frames.size(); ++i) {
+      INFO("light stream " << i + 1);
+      REQUIRE(run.frames[i].size() == offline.size());
+      CHECK(max_abs_diff(run.frames[i], offline) <= 1e-6);
+      CHECK(run.checks[i].index_breaks == 0);  // in order at the sink, whoever queued them
+      CHECK(run.checks[i].invalid_values == 0);
+      CHECK(run.stats.streams[i + 1].frames_dropped == 0);
+      CHECK(run.stats.streams[i + 1].audio_blocks_dropped == 0);
+    }
+    CHECK(run.stats.streams[0].audio_blocks_dropped == 0);
+    const std::uint64_t helped = run.loads[0].helped_services + run.loads[1].helped_services;
+    std::printf("work stealing after %.1f ms: %llu services helped, %llu put off\n", steal_after * 1e3,
+                static_cast<unsigned long long>(helped),
+                static_cast<unsigned long long>(run.loads[0].deferred_services + run.loads[1].deferred_services));
+    if (steal_after > 0.0) {
+      // Worker 1 serviced streams of worker 0 while worker 0 was in the heavy stream's bursts.
+      CHECK(run.loads[1].helped_services > 0);
+    } else {
+      CHECK(helped == 0);
+      CHECK(run.loads[0].deferred_services + run.loads[1].deferred_services == 0);
+    }
+  }
+}
