@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "engine_test_support.h"
+#include "runtime/rt/realtime_scope.h"
 #include "runtime/rt/wall_clock.h"
 
 using namespace jali;
@@ -20,6 +21,7 @@ struct StealingRun {
   std::vector<sinks::StreamCheck> checks;
   std::vector<engine::WorkerLoad> loads;
   engine::EngineStats stats;
+  rt::RealtimeCounters realtime;  // inside real-time scopes after the first frames
 };
 
 // Two workers. Stream 0 (worker 0) gets bursts of seconds of audio at once: worker 0 then spends
@@ -59,6 +61,7 @@ StealingRun run_with_heavy_neighbour(const Utterance& u, double steal_after_seco
   std::uint64_t first = 0;
   for (int b = 0; b < kBursts; ++b) {
     std::this_thread::sleep_for(std::chrono::duration<double>(0.8 * play_seconds / kBursts));
+    if (b == 0) rt::reset_realtime_counters();  // warmed up: every stream has given frames
     for (std::size_t at = 0; at < burst_frames; at += 4096) {
       const std::size_t n = std::min<std::size_t>(4096, burst_frames - at);
       REQUIRE(e.input(heavy).push_audio(std::span<const float>(burst).subspan(at, n), first, rt::steady_now_ns()));
@@ -68,8 +71,9 @@ StealingRun run_with_heavy_neighbour(const Utterance& u, double steal_after_seco
   e.input(heavy).end_of_input(rt::steady_now_ns());
   feeder.join();
   REQUIRE(e.wait_finished(std::chrono::seconds(120)));
-  e.stop();
   StealingRun run;
+  run.realtime = rt::realtime_counters();  // before stop(), which finishes off the real-time scope
+  e.stop();
   run.stats = e.stats();
   run.loads = e.worker_loads();
   for (std::uint32_t id = 1; id <= 3; ++id) {
@@ -83,6 +87,8 @@ StealingRun run_with_heavy_neighbour(const Utterance& u, double steal_after_seco
 
 TEST_CASE("work stealing: a worker stuck in a long service has its streams served by its peer, "
           "unchanged and in order", "[engine][stealing]") {
+  REQUIRE((rt::installed_probes() & rt::kAllocationProbe) != 0);
+  REQUIRE((rt::installed_probes() & rt::kLockProbe) != 0);
   const Utterance u = load_utterance("human_alsa_front_left");
   const std::vector<Frame> offline = offline_frames(u);
   for (const double steal_after : {0.0005, 0.0}) {
@@ -98,6 +104,11 @@ TEST_CASE("work stealing: a worker stuck in a long service has its streams serve
       CHECK(run.stats.streams[i + 1].audio_blocks_dropped == 0);
     }
     CHECK(run.stats.streams[0].audio_blocks_dropped == 0);
+    // Helping, being helped and putting off are real-time code like the rest of a pass.
+    CHECK(run.realtime.scopes > 0);
+    CHECK(run.realtime.allocations == 0);
+    CHECK(run.realtime.frees == 0);
+    CHECK(run.realtime.locks == 0);
     const std::uint64_t helped = run.loads[0].helped_services + run.loads[1].helped_services;
     std::printf("work stealing after %.1f ms: %llu services helped, %llu put off\n", steal_after * 1e3,
                 static_cast<unsigned long long>(helped),

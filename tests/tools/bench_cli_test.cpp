@@ -79,6 +79,7 @@ TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema
   CHECK(s["seconds"] == 2.0);
   CHECK(s["rt_priority"] == 50);
   CHECK(s["feeder_tick_ms"] == 0.5);
+  CHECK(s["steal_after_ms"] == 0.5);
   // What the scheduler granted (SCHED_FIFO where permitted, else normal and why).
   CHECK(j["scheduling"].is_string());
   CHECK(!j["scheduling"].get<std::string>().empty());
@@ -101,6 +102,9 @@ TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema
   CHECK(cpu < j["wall_seconds"].get<double>());
   CHECK(w["passes"].get<std::uint64_t>() >= frames);
   CHECK(w["cpu_ms_per_stream_second"].get<double>() == Approx(1e3 * cpu / j["audio_seconds"].get<double>()));
+  // Work stealing: one stream on one worker has no peer to help or be helped by.
+  CHECK(w["helped_services"] == 0);
+  CHECK(w["deferred_services"] == 0);
 }
 
 TEST_CASE("bench: the table, --max with two streams, and --compare against a saved run") {
