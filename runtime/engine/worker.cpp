@@ -19,6 +19,8 @@ namespace jali::engine {
 
 namespace {
 constexpr std::size_t kFrameScratch = 64;
+// A quarter of the smallest sink queue (1024 frames, Engine::start).
+constexpr std::size_t kAnnounceEvery = 256;
 // How soon a worker retries a stream it had to put off (busy on a helper, or its frames from the
 // helper not yet taken by the sinks): the helper's service is microseconds.
 constexpr std::chrono::microseconds kRetry{100};
@@ -153,13 +155,18 @@ void Worker::help_peers(std::int64_t now) noexcept {
   for (Worker* peer : peers_) {
     const std::int64_t since = peer->inbox_.pending_since_ns();
     if (since == 0 || now - since < steal_after_ns_ || peer->stopping_.load(std::memory_order_acquire)) continue;
-    peer->inbox_.take([this, peer](std::uint32_t slot) {
+    bool put_back = false;
+    peer->inbox_.take([this, peer, &put_back](std::uint32_t slot) {
       if (try_service(*peer->streams_[slot])) {
         ++load_.helped_services;
       } else {
         peer->inbox_.mark(slot);  // the owner is on it, or the frames are not taken yet: its turn
+        put_back = true;
       }
     });
+    // A stuck owner has not rung the sinks for the frames of its pass so far; until they take
+    // those, its streams cannot be helped without overtaking them. Ring the sinks for it.
+    if (put_back) frames_unannounced_ = true;
   }
 }
 
@@ -330,6 +337,10 @@ void Worker::emit(EngineStream& s) noexcept {
         if (!sink->try_push(index_, f)) ++dropped;
     }
     frames_unannounced_ = true;
+    // A long pass (a stream with seconds of audio queued at once) would otherwise fill the
+    // sink queues before the end-of-pass ring: ring every kAnnounceEvery frames as well.
+    unannounced_count_ += n;
+    if (unannounced_count_ >= kAnnounceEvery) announce_frames();
     s.last_producer = index_;
     for (std::size_t k = 0; k < sinks_.size(); ++k) s.sink_marks[k] = sinks_[k]->queued(index_);
     auto& c = s.counters;
@@ -388,10 +399,12 @@ void Worker::service(EngineStream& s) noexcept {
 
 // One doorbell per pass over the ready streams, not per frame: a sink thread that went to sleep
 // between frames costs a futex wake each time (several microseconds in a VM; as fast as possible
-// that was a fifth of the worker's time). A pass is short: what arrived since the last one.
+// that was a fifth of the worker's time). A pass is short: what arrived since the last one; a
+// long one rings every kAnnounceEvery frames too (emit), so it cannot fill a sink queue unheard.
 void Worker::announce_frames() noexcept {
   if (!frames_unannounced_) return;
   frames_unannounced_ = false;
+  unannounced_count_ = 0;
   for (sinks::SinkRunner* sink : sinks_) sink->notify();
 }
 

@@ -152,6 +152,7 @@ class Worker {
   Wakeup& finished_signal_;
   WorkerLoad load_;  // worker-written; read after join
   bool frames_unannounced_ = false;  // emit() queued frames no sink has been rung for
+  std::size_t unannounced_count_ = 0;  // how many
   std::vector<Worker*> peers_;
   std::int64_t steal_after_ns_ = 0;  // 0: no helping
   std::atomic<bool> stopping_{false};

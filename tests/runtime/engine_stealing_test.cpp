@@ -46,7 +46,9 @@ StealingRun run_with_heavy_neighbour(const Utterance& u, double steal_after_seco
   constexpr int kBursts = 6;
   const auto heavy = e.add_stream(config(0, kBurstSeconds * kBursts + 1.0));
   std::vector<engine::ReplayStream> replay;
-  for (int worker : {1, 0, 0}) replay.push_back(aligned_replay(e.input(e.add_stream(config(worker, 1.0))), u));
+  // Rings of 20 s: without help, worker 0 leaves its light streams waiting through every burst
+  // (seconds in a sanitizer build), and a full ring would drop their audio.
+  for (int worker : {1, 0, 0}) replay.push_back(aligned_replay(e.input(e.add_stream(config(worker, 20.0))), u));
   e.add_sink(sink);
   engine::ReplayConfig rc;
   rc.realtime = true;
@@ -96,7 +98,7 @@ TEST_CASE("work stealing: a worker stuck in a long service has its streams serve
     const StealingRun run = run_with_heavy_neighbour(u, steal_after);
     for (std::size_t i = 0; i < run.frames.size(); ++i) {
       INFO("light stream " << i + 1);
-      REQUIRE(run.frames[i].size() == offline.size());
+      CHECK(run.frames[i].size() == offline.size());
       CHECK(max_abs_diff(run.frames[i], offline) <= 1e-6);
       CHECK(run.checks[i].index_breaks == 0);  // in order at the sink, whoever queued them
       CHECK(run.checks[i].invalid_values == 0);

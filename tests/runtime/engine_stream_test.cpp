@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "engine_test_support.h"
+#include "runtime/rt/wall_clock.h"
 
 using namespace jali;
 using namespace jali::test;
@@ -190,4 +191,36 @@ TEST_CASE("a real-time priority the system refuses leaves every engine thread at
   engine::Engine plain(normal);
   plain.start();
   CHECK(plain.scheduling() == "normal");
+}
+
+TEST_CASE("seconds of audio queued at once reach the sink whole: a long service rings the sink as it goes",
+          "[engine][sinks]") {
+  // 40 s handed over in one go (a TTS line rendered ahead, a stream after a long stall) is one
+  // service of 2400 frames, more than the sink queue's 1024: rung only at the end of the pass,
+  // the queue would overflow and drop.
+  const Utterance u = load_utterance("human_alsa_front_left");
+  engine::Engine e;
+  engine::StreamConfig sc;
+  sc.pipeline.sample_rate = u.clip.sample_rate;
+  sc.pipeline.latency = 0.04;
+  sc.ring_seconds = 45.0;
+  const auto id = e.add_stream(sc);
+  sinks::MemorySink sink(false);
+  e.add_sink(sink);
+  const auto total = static_cast<std::size_t>(40.0 * u.clip.sample_rate);
+  std::vector<float> audio(total);
+  for (std::size_t i = 0; i < total; ++i) audio[i] = u.clip.samples[i % u.clip.samples.size()];
+  for (std::size_t at = 0; at < total; at += 4096) {
+    const std::size_t n = std::min<std::size_t>(4096, total - at);
+    REQUIRE(e.input(id).push_audio(std::span<const float>(audio).subspan(at, n), at, rt::steady_now_ns()));
+  }
+  e.input(id).end_of_input(rt::steady_now_ns());
+  e.start();  // everything is in flight when the worker first looks: one service
+  REQUIRE(e.wait_finished(std::chrono::seconds(120)));
+  e.stop();
+  const engine::StreamStats s = e.stats().streams[0];
+  CHECK(s.frames == 2400);
+  CHECK(s.frames_dropped == 0);
+  CHECK(sink.check(id).frames == 2400);
+  CHECK(sink.check(id).index_breaks == 0);
 }
