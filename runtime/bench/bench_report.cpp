@@ -49,6 +49,7 @@ nlohmann::json to_json(const BenchResult& r) {
                       {"passes", r.worker_passes}, {"helped_services", r.helped_services},
                       {"deferred_services", r.deferred_services},
                       {"cpu_ms_per_stream_second", r.audio_seconds > 0 ? 1e3 * r.worker_cpu_seconds / r.audio_seconds : 0.0}};
+  j["cpu_holds"] = r.cpu_holds;
   j["platform"] = {{"stalls", r.platform_stalls}, {"max_late_ms", r.platform_max_late_ms},
                    {"explained_misses", r.explained_misses},
                    {"engine_misses", r.deadline_misses - r.explained_misses}};
@@ -56,6 +57,7 @@ nlohmann::json to_json(const BenchResult& r) {
                    {"profile", s.profile}, {"mode", s.realtime ? "realtime" : "max"},
                    {"deadline_ms", s.deadline_ms}, {"aligner_lag_ms", s.aligner_lag_ms},
                    {"block", s.block}, {"feeder_tick_ms", s.feeder_tick_ms}, {"steal_after_ms", s.steal_after_ms},
+                   {"hold_cpu_ms", s.hold_cpu_ms}, {"hold_every_ms", s.hold_every_ms},
                    {"rt_priority", s.realtime_priority}, {"in_phase", s.in_phase}, {"capacity_trials", s.capacity_trials}, {"material", r.material},
                    {"cores", std::thread::hardware_concurrency()}};
   return j;
@@ -84,6 +86,9 @@ std::string format_table(const BenchResult& r) {
   o += fmt("  frames %.0f, deadline misses %.0f, drops %.0f, datagrams sent %.0f / received %.0f\n", static_cast<double>(r.frames),
            static_cast<double>(r.deadline_misses), static_cast<double>(r.drops), static_cast<double>(r.datagrams_sent),
            static_cast<double>(r.datagrams_received));
+  if (s.hold_cpu_ms > 0.0)
+    o += fmt("  disturbance: the first CPU held %.1f ms every %.0f ms, %.0f times (--hold-cpu; its misses count as in a stall)\n",
+             s.hold_cpu_ms, s.hold_every_ms, static_cast<double>(r.cpu_holds));
   if (s.realtime)
     o += fmt("  platform: real-time probe held off the CPU up to %.3f ms, %.0f stall(s) > D/2; misses in a stall or its recovery %.0f, outside %.0f\n",
              r.platform_max_late_ms, static_cast<double>(r.platform_stalls), static_cast<double>(r.explained_misses),

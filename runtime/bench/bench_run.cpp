@@ -13,12 +13,14 @@
 #include <memory>
 #include <thread>
 
+#include "runtime/bench/cpu_holder.h"
 #include "runtime/bench/loopback_receiver.h"
 #include "runtime/bench/udp_bench_sink.h"
 #include "runtime/engine/engine.h"
 #include "runtime/engine/replay_feeder.h"
 #include "runtime/input_error.h"
 #include "runtime/offline_render.h"
+#include "runtime/rt/cpu_affinity.h"
 #include "runtime/rt/huge_page_heap.h"
 #include "runtime/rt/wall_clock.h"
 #include "runtime/voice_pipeline.h"
@@ -87,6 +89,9 @@ void validate(const BenchSettings& s) {
   if (!(s.fps >= 1.0 && s.fps <= 1000.0)) throw InputError("--fps must be in 1..1000");
   if (s.rate < 8000 || s.rate > 192000) throw InputError("--rate must be in 8000..192000 Hz");
   if (s.block < 1) throw InputError("--block must be >= 1");
+  if (!(s.hold_cpu_ms >= 0.0 && s.hold_every_ms > s.hold_cpu_ms && s.hold_every_ms <= 10000.0))
+    throw InputError("--hold-cpu must be >= 0 ms and shorter than --hold-every (<= 10000 ms)");
+  if (s.hold_cpu_ms > 0.0 && !s.realtime) throw InputError("--hold-cpu disturbs real-time runs; drop --max");
   if (!(s.steal_after_ms >= 0.0 && s.steal_after_ms <= 1000.0)) throw InputError("--steal-after must be in 0..1000 ms");
   if (!(s.feeder_tick_ms >= 0.0 && s.feeder_tick_ms <= 100.0)) throw InputError("--feeder-tick must be in 0..100 ms");
   if (s.realtime_priority < 0 || s.realtime_priority > 99) throw InputError("--rt-priority must be in 0..99");
@@ -177,6 +182,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   // feeder at every block only adds context switches (measured: 880x -> 580-660x per core).
   ec.realtime_priority = s.realtime ? s.realtime_priority : 0;
   ec.steal_after_seconds = s.steal_after_ms / 1000.0;
+  ec.pin_workers = s.hold_cpu_ms > 0.0;
   engine::Engine engine(ec);
   std::vector<engine::ReplayStream> replay;
   const PhasedMaterial phases = phase_streams(m, s.streams, s.in_phase);
@@ -214,8 +220,16 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   const double cpu0 = cpu_seconds_now();
   const auto t0 = std::chrono::steady_clock::now();
   if (s.realtime) probe.start();
+  std::unique_ptr<CpuHolder> holder;
+  if (s.hold_cpu_ms > 0.0)
+    holder = std::make_unique<CpuHolder>(rt::usable_cpu(0), s.hold_cpu_ms / 1000.0, s.hold_every_ms / 1000.0);
   engine.start();
   r.scheduling = engine.scheduling();
+  if (holder) {
+    holder->start();
+    r.scheduling += "; CPU " + std::to_string(holder->cpu()) + " held by a SCHED_FIFO 99 thread" +
+                    (holder->refused().empty() ? "" : " (" + holder->refused() + ")");
+  }
   feeder.start();
   if (rc.realtime_priority > 0) r.scheduling += ", " + feeder.scheduling() + " (replay feeder)";
   // Real time: the audio's length plus slack; --max: generous, a stuck run still ends.
@@ -224,6 +238,10 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   const auto t1 = std::chrono::steady_clock::now();
   feeder.stop();
   engine.stop();
+  if (holder) {
+    holder->stop();
+    r.cpu_holds = holder->holds();
+  }
   probe.stop();
   receiver.stop();
   r.platform_stalls = probe.stall_count();

@@ -32,6 +32,12 @@ struct BenchSettings {
   // Work stealing (EngineConfig::steal_after_seconds): a worker helps a peer whose streams have
   // waited this long; 0 = never (to measure what it gains).
   double steal_after_ms = 0.5;
+  // Real time: a disturbance (bench::CpuHolder) holds the first CPU for hold_cpu_ms every
+  // hold_every_ms, and the workers are pinned one per CPU, as when the host takes a vCPU away;
+  // 0 = off. Misses during a hold count as in a platform stall (the probe is held too): compare
+  // deadline_misses, or use strict_misses.
+  double hold_cpu_ms = 0.0;
+  double hold_every_ms = 200.0;
   // --find-capacity: a trial passes with zero drops and no deadline miss outside a platform
   // stall (the default: on a shared host the stalls are the neighbours'), or, strict, zero misses.
   bool strict_misses = false;
@@ -88,6 +94,7 @@ struct BenchResult {
   std::uint64_t worker_passes = 0;
   std::uint64_t helped_services = 0;    // services of a peer's streams (work stealing)
   std::uint64_t deferred_services = 0;  // services put off while the stream was on a peer
+  std::uint64_t cpu_holds = 0;          // --hold-cpu: holds made during the run
 };
 
 // The per-frame compute probe: one VoicePipeline on this thread, fed exactly up to each frame's

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "runtime/engine/worker.h"
+#include "runtime/rt/cpu_affinity.h"
 #include "runtime/rt/thread_priority.h"
 #include "runtime/sinks/sink_runner.h"
 
@@ -84,6 +85,17 @@ void Engine::start() {
   for (auto& r : impl_->runners) r->start();
   for (auto& worker : impl_->workers) worker->start();
   apply_priority();
+  if (impl_->config.pin_workers) pin_workers();
+}
+
+void Engine::pin_workers() {
+  std::string cpus, refused;
+  for (std::size_t i = 0; i < impl_->workers.size(); ++i) {
+    const int cpu = rt::usable_cpu(static_cast<int>(i));
+    if (refused.empty()) refused = impl_->workers[i]->pin_to_cpu(cpu);
+    cpus += (i > 0 ? "," : "") + std::to_string(cpu);
+  }
+  impl_->scheduling += refused.empty() ? "; workers pinned to CPUs " + cpus : "; workers not pinned (" + refused + ")";
 }
 
 void Engine::apply_priority() {

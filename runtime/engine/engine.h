@@ -62,7 +62,8 @@ class Engine {
   // Any thread, any time.
   EngineStats stats() const;
   // After start(): how the engine's threads are scheduled, e.g. "SCHED_FIFO 70 (workers), 69
-  // (sinks)", "normal", or "normal (SCHED_FIFO 70: Operation not permitted)".
+  // (sinks)", "normal", or "normal (SCHED_FIFO 70: Operation not permitted)"; with
+  // EngineConfig::pin_workers, "; workers pinned to CPUs 0,1" after it.
   const std::string& scheduling() const noexcept;
   // After stop(): the deadline misses the workers kept (Worker::kMissLog each), as windows
   // from audio arrival to emission.
@@ -76,6 +77,7 @@ class Engine {
 
  private:
   void apply_priority();
+  void pin_workers();
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -34,6 +34,10 @@ struct EngineConfig {
   // A quarter of the default 2 ms deadline: early enough to save the frame, late enough that a
   // worker in an ordinary pass keeps its streams (and their state in its core's caches).
   double steal_after_seconds = 0.0005;
+  // Worker i runs only on the i-th usable CPU (wrapping). Off by default: the scheduler balances
+  // better. For measuring a held CPU (`jali bench --hold-cpu`), where a worker must not simply
+  // move away from it.
+  bool pin_workers = false;
 };
 
 }  // namespace jali::engine

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "runtime/phonemes_ahead.h"
+#include "runtime/rt/cpu_affinity.h"
 #include "runtime/rt/realtime_scope.h"
 #include "runtime/rt/thread_name.h"
 #include "runtime/rt/thread_priority.h"
@@ -87,6 +88,8 @@ void Worker::start() {
 }
 
 std::string Worker::set_fifo_priority(int priority) { return rt::set_fifo_priority(thread_, priority); }
+
+std::string Worker::pin_to_cpu(int cpu) { return rt::pin_thread(thread_, cpu); }
 
 void Worker::stop() noexcept {
   if (!thread_.joinable()) return;

@@ -110,6 +110,8 @@ class Worker {
   void start();
   // Control thread, after start(): SCHED_FIFO at `priority`; "" or why not (rt::set_fifo_priority).
   std::string set_fifo_priority(int priority);
+  // Control thread, after start(): runs only on `cpu`; "" or why not (rt::pin_thread).
+  std::string pin_to_cpu(int cpu);
   // After stop(): the first kMissLog deadline misses (arrival, emit), to be read against the
   // platform's stalls (rt::PlatformStallProbe). Later misses are counted, not kept.
   static constexpr std::size_t kMissLog = 4096;

@@ -248,3 +248,30 @@ TEST_CASE("bench: GLIBC_TUNABLES=glibc.malloc.hugetlb=0 keeps the heap in 4 kB p
   REQUIRE(r.exit_code == 0);
   CHECK(json::parse(r.out)["huge_page_heap"] == false);
 }
+
+TEST_CASE("bench: --hold-cpu holds the first CPU on schedule, pins the workers and says so") {
+  // 2 s at one hold every 100 ms: ~19 holds (the first comes 100 ms in). No timing verdicts
+  // here; what it does to misses is measured in docs/bench.md.
+  const auto r = jali::test::run_jali("bench --streams 4 --workers 2 --seconds 2 --hold-cpu 3 --hold-every 100 --json");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  CHECK(j["settings"]["hold_cpu_ms"] == 3.0);
+  CHECK(j["settings"]["hold_every_ms"] == 100.0);
+  CHECK(j["cpu_holds"].get<std::uint64_t>() >= 10);
+  CHECK(j["cpu_holds"].get<std::uint64_t>() <= 40);
+  const std::string scheduling = j["scheduling"].get<std::string>();
+  CHECK(scheduling.find("workers pinned to CPUs") != std::string::npos);
+  CHECK(scheduling.find("held by a SCHED_FIFO 99 thread") != std::string::npos);
+  CHECK(j["frames"].get<std::uint64_t>() > 0);
+  CHECK(j["drops"] == 0);
+}
+
+TEST_CASE("bench: --hold-cpu is refused with --max and when not shorter than its period") {
+  for (const char* args : {"bench --hold-cpu 2 --max", "bench --hold-cpu 50 --hold-every 50"}) {
+    INFO(args);
+    const auto r = jali::test::run_jali(args);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("--hold-cpu") != std::string::npos);
+  }
+}
