@@ -103,7 +103,7 @@ void Worker::run() noexcept {
   bool watch = false;  // a peer has marks waiting: look again before they count as stuck
   for (;;) {
     if (retry || watch) {
-      inbox_.wait_for(retry ? kRetry : std::chrono::microseconds(steal_after_ns_ / 1000));
+      inbox_.wait_for(retry ? kRetry : std::max(kRetry, std::chrono::microseconds(steal_after_ns_ / 1000)));
     } else {
       inbox_.wait();
     }
