@@ -182,7 +182,7 @@ bool Worker::peer_waiting(std::int64_t now) const noexcept {
 }
 
 // Not real time (the engine is stopping): waits for a helper still on the stream, and for the
-// sinks to take the frames it queued, then ends the stream.
+// sinks to take the frames it queued, then services what is in flight and ends the stream.
 void Worker::finish_at_stop(EngineStream& s) noexcept {
   for (;;) {
     if (!s.busy.exchange(true, std::memory_order_acquire)) {
@@ -191,6 +191,8 @@ void Worker::finish_at_stop(EngineStream& s) noexcept {
     }
     std::this_thread::sleep_for(std::chrono::microseconds(50));
   }
+  // What is still in flight first (the stopping pass may have had to put this stream off).
+  service(s);
   if (!s.finished) finish(s, rt::steady_now_ns());
   s.busy.store(false, std::memory_order_release);
 }
