@@ -54,7 +54,8 @@ class ReadyStreams {
   void mark(std::uint32_t slot) noexcept {
     if (set_bit(slot)) bell_.ring();
   }
-  // The owner, for a slot it could not serve this pass (a helper was serving it): marked again
+  // The owner, for a slot it could not serve this pass (a helper was serving it, or the sinks had
+  // not yet taken the helper's frames of it): marked again
   // without ringing, so the owner does not spin on its own doorbell; it retries on a short timed
   // wait instead (Worker::run).
   void remark(std::uint32_t slot) noexcept { set_bit(slot); }
