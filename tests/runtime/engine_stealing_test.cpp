@@ -25,6 +25,43 @@ struct StealingRun {
   rt::RealtimeCounters realtime;  // inside real-time scopes after the first frames
 };
 
+engine::StreamConfig stream_on(const Utterance& u, int worker, double ring_seconds) {
+  engine::StreamConfig sc;
+  sc.pipeline.sample_rate = u.clip.sample_rate;
+  sc.pipeline.fps = 60.0;
+  sc.pipeline.stats = StatsMode::Running;
+  sc.pipeline.latency = VoicePipeline(sc.pipeline).horizon();
+  sc.worker = worker;
+  sc.ring_seconds = ring_seconds;
+  return sc;
+}
+
+// Adds the sink, starts the engine and a real-time feeder of `replay`.
+std::unique_ptr<engine::ReplayFeeder> start_realtime(engine::Engine& e, sinks::MemorySink& sink,
+                                                     std::vector<engine::ReplayStream> replay) {
+  e.add_sink(sink);
+  engine::ReplayConfig rc;
+  rc.realtime = true;
+  auto feeder = std::make_unique<engine::ReplayFeeder>(std::move(replay), rc);
+  e.start();
+  feeder->start();
+  return feeder;
+}
+
+// Hands `n` samples of `u`, tiled, from stream sample `at` on, to `in` at once (4096 a block);
+// appends them to `keep` if given.
+void push_tiled(engine::StreamInput& in, const Utterance& u, std::uint64_t& at, std::size_t n,
+                std::vector<float>* keep = nullptr) {
+  std::vector<float> block(n);
+  for (std::size_t i = 0; i < n; ++i) block[i] = u.clip.samples[(at + i) % u.clip.samples.size()];
+  for (std::size_t off = 0; off < n; off += 4096) {
+    const std::size_t k = std::min<std::size_t>(4096, n - off);
+    REQUIRE(in.push_audio(std::span<const float>(block).subspan(off, k), at + off, rt::steady_now_ns()));
+  }
+  if (keep != nullptr) keep->insert(keep->end(), block.begin(), block.end());
+  at += n;
+}
+
 // Two workers. Stream 0 (worker 0) gets bursts of seconds of audio at once: worker 0 then spends
 // milliseconds in one service. Streams 1 (worker 1) and 2, 3 (worker 0) play `u` in real time.
 StealingRun run_with_heavy_neighbour(const Utterance& u, double steal_after_seconds) {
@@ -33,46 +70,25 @@ StealingRun run_with_heavy_neighbour(const Utterance& u, double steal_after_seco
   ec.steal_after_seconds = steal_after_seconds;
   sinks::MemorySink sink;
   engine::Engine e(ec);
-  auto config = [&](int worker, double ring_seconds) {
-    engine::StreamConfig sc;
-    sc.pipeline.sample_rate = u.clip.sample_rate;
-    sc.pipeline.fps = 60.0;
-    sc.pipeline.stats = StatsMode::Running;
-    sc.pipeline.latency = VoicePipeline(sc.pipeline).horizon();
-    sc.worker = worker;
-    sc.ring_seconds = ring_seconds;
-    return sc;
-  };
   constexpr double kBurstSeconds = 12.0;
   constexpr int kBursts = 6;
-  const auto heavy = e.add_stream(config(0, kBurstSeconds * kBursts + 1.0));
+  const auto heavy = e.add_stream(stream_on(u, 0, kBurstSeconds * kBursts + 1.0));
   std::vector<engine::ReplayStream> replay;
   // Rings of 20 s: without help, worker 0 leaves its light streams waiting through every burst
   // (seconds in a sanitizer build), and a full ring would drop their audio.
-  for (int worker : {1, 0, 0}) replay.push_back(aligned_replay(e.input(e.add_stream(config(worker, 20.0))), u));
-  e.add_sink(sink);
-  engine::ReplayConfig rc;
-  rc.realtime = true;
-  engine::ReplayFeeder feeder(std::move(replay), rc);
-  e.start();
-  feeder.start();
+  for (int worker : {1, 0, 0}) replay.push_back(aligned_replay(e.input(e.add_stream(stream_on(u, worker, 20.0))), u));
+  const auto feeder = start_realtime(e, sink, std::move(replay));
   // The bursts, spread over the light streams' playing time: the utterance again and again.
   const auto burst_frames = static_cast<std::size_t>(kBurstSeconds * u.clip.sample_rate);
-  std::vector<float> burst(burst_frames);
-  for (std::size_t i = 0; i < burst_frames; ++i) burst[i] = u.clip.samples[i % u.clip.samples.size()];
   const double play_seconds = static_cast<double>(u.clip.samples.size()) / u.clip.sample_rate;
   std::uint64_t first = 0;
   for (int b = 0; b < kBursts; ++b) {
     std::this_thread::sleep_for(std::chrono::duration<double>(0.8 * play_seconds / kBursts));
     if (b == 0) rt::reset_realtime_counters();  // warmed up: every stream has given frames
-    for (std::size_t at = 0; at < burst_frames; at += 4096) {
-      const std::size_t n = std::min<std::size_t>(4096, burst_frames - at);
-      REQUIRE(e.input(heavy).push_audio(std::span<const float>(burst).subspan(at, n), first, rt::steady_now_ns()));
-      first += n;
-    }
+    push_tiled(e.input(heavy), u, first, burst_frames);
   }
   e.input(heavy).end_of_input(rt::steady_now_ns());
-  feeder.join();
+  feeder->join();
   REQUIRE(e.wait_finished(std::chrono::seconds(120)));
   StealingRun run;
   run.realtime = rt::realtime_counters();  // before stop(), which finishes off the real-time scope
@@ -137,51 +153,26 @@ TEST_CASE("work stealing: a stream its owner finds on the helper is put off, the
   ec.workers = 2;
   sinks::MemorySink sink;
   engine::Engine e(ec);
-  engine::StreamConfig sc;
-  sc.pipeline.sample_rate = u.clip.sample_rate;
-  sc.pipeline.fps = 60.0;
-  sc.pipeline.stats = StatsMode::Running;
-  sc.pipeline.latency = VoicePipeline(sc.pipeline).horizon();
-  sc.ring_seconds = 80.0;
-  sc.worker = 0;
+  const engine::StreamConfig sc = stream_on(u, 0, 80.0);
   const auto heavy = e.add_stream(sc);
   const auto a = e.add_stream(sc);
-  sc.worker = 1;
-  sc.ring_seconds = 20.0;
-  std::vector<engine::ReplayStream> replay{aligned_replay(e.input(e.add_stream(sc)), u)};
-  e.add_sink(sink);
-  engine::ReplayConfig rc;
-  rc.realtime = true;
-  engine::ReplayFeeder feeder(std::move(replay), rc);
-  e.start();
-  feeder.start();
+  const auto feeder = start_realtime(e, sink, {aligned_replay(e.input(e.add_stream(stream_on(u, 1, 20.0))), u)});
 
   const auto burst = static_cast<std::size_t>(12.0 * u.clip.sample_rate);
   std::vector<float> a_audio;  // everything A was given, for the reference
-  std::uint64_t heavy_at = 0;
-  auto push = [&](engine::StreamInput& in, std::uint64_t& at, std::size_t n, std::vector<float>* keep) {
-    std::vector<float> block(n);
-    for (std::size_t i = 0; i < n; ++i) block[i] = u.clip.samples[(at + i) % u.clip.samples.size()];
-    for (std::size_t off = 0; off < n; off += 4096) {
-      const std::size_t k = std::min<std::size_t>(4096, n - off);
-      REQUIRE(in.push_audio(std::span<const float>(block).subspan(off, k), at + off, rt::steady_now_ns()));
-    }
-    if (keep != nullptr) keep->insert(keep->end(), block.begin(), block.end());
-    at += n;
-  };
-  std::uint64_t a_at = 0;
+  std::uint64_t heavy_at = 0, a_at = 0;
   for (int round = 0; round < 4; ++round) {
-    push(e.input(heavy), heavy_at, burst, nullptr);
+    push_tiled(e.input(heavy), u, heavy_at, burst);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    push(e.input(a), a_at, burst, &a_audio);
+    push_tiled(e.input(a), u, a_at, burst, &a_audio);
     for (int i = 0; i < 40; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      push(e.input(a), a_at, 256, &a_audio);
+      push_tiled(e.input(a), u, a_at, 256, &a_audio);
     }
   }
   e.input(heavy).end_of_input(rt::steady_now_ns());
   e.input(a).end_of_input(rt::steady_now_ns());
-  feeder.join();
+  feeder->join();
   REQUIRE(e.wait_finished(std::chrono::seconds(300)));
   e.stop();
 
