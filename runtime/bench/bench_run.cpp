@@ -220,12 +220,11 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   const double cpu0 = cpu_seconds_now();
   const auto t0 = std::chrono::steady_clock::now();
   if (s.realtime) probe.start();
-  std::unique_ptr<CpuHolder> holder;
-  if (s.hold_cpu_ms > 0.0)
-    holder = std::make_unique<CpuHolder>(rt::usable_cpu(0), s.hold_cpu_ms / 1000.0, s.hold_every_ms / 1000.0);
   engine.start();
   r.scheduling = engine.scheduling();
-  if (holder) {
+  std::unique_ptr<CpuHolder> holder;
+  if (s.hold_cpu_ms > 0.0) {
+    holder = std::make_unique<CpuHolder>(rt::usable_cpu(0), s.hold_cpu_ms / 1000.0, s.hold_every_ms / 1000.0);
     holder->start();
     r.scheduling += "; CPU " + std::to_string(holder->cpu()) + " held by a SCHED_FIFO 99 thread" +
                     (holder->refused().empty() ? "" : " (" + holder->refused() + ")");

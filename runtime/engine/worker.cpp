@@ -120,9 +120,7 @@ void Worker::run() noexcept {
       });
       watch = false;
       if (steal_after_ns_ > 0 && !stopping) {
-        const std::int64_t now = rt::steady_now_ns();
-        help_peers(now);
-        watch = peer_waiting(now);
+        watch = help_peers(rt::steady_now_ns());
       }
       announce_frames();
       load_.busy_ns += rt::steady_now_ns() - begin;
@@ -154,10 +152,15 @@ bool Worker::try_service(EngineStream& s) noexcept {
   return ok;
 }
 
-void Worker::help_peers(std::int64_t now) noexcept {
+bool Worker::help_peers(std::int64_t now) noexcept {
+  bool waiting = false;
   for (Worker* peer : peers_) {
     const std::int64_t since = peer->inbox_.pending_since_ns();
-    if (since == 0 || now - since < steal_after_ns_ || peer->stopping_.load(std::memory_order_acquire)) continue;
+    if (since == 0 || peer->stopping_.load(std::memory_order_acquire)) continue;
+    if (now - since < steal_after_ns_) {
+      waiting = true;  // not stuck yet
+      continue;
+    }
     bool put_back = false;
     peer->inbox_.take([this, peer, &put_back](std::uint32_t slot) {
       if (try_service(*peer->streams_[slot])) {
@@ -169,16 +172,9 @@ void Worker::help_peers(std::int64_t now) noexcept {
     });
     // A stuck owner has not rung the sinks for the frames of its pass so far; until they take
     // those, its streams cannot be helped without overtaking them. Ring the sinks for it.
-    if (put_back) frames_unannounced_ = true;
+    if (put_back) ring_sinks();
   }
-}
-
-bool Worker::peer_waiting(std::int64_t now) const noexcept {
-  for (const Worker* peer : peers_) {
-    const std::int64_t since = peer->inbox_.pending_since_ns();
-    if (since != 0 && now - since < steal_after_ns_) return true;
-  }
-  return false;
+  return waiting;
 }
 
 // Not real time (the engine is stopping): waits for a helper still on the stream, and for the
@@ -341,7 +337,6 @@ void Worker::emit(EngineStream& s) noexcept {
       for (sinks::SinkRunner* sink : sinks_)
         if (!sink->try_push(index_, f)) ++dropped;
     }
-    frames_unannounced_ = true;
     // A long pass (a stream with seconds of audio queued at once) would otherwise fill the
     // sink queues before the end-of-pass ring: ring every kAnnounceEvery frames as well.
     unannounced_count_ += n;
@@ -407,9 +402,12 @@ void Worker::service(EngineStream& s) noexcept {
 // that was a fifth of the worker's time). A pass is short: what arrived since the last one; a
 // long one rings every kAnnounceEvery frames too (emit), so it cannot fill a sink queue unheard.
 void Worker::announce_frames() noexcept {
-  if (!frames_unannounced_) return;
-  frames_unannounced_ = false;
+  if (unannounced_count_ == 0) return;
   unannounced_count_ = 0;
+  ring_sinks();
+}
+
+void Worker::ring_sinks() noexcept {
   for (sinks::SinkRunner* sink : sinks_) sink->notify();
 }
 

@@ -128,8 +128,9 @@ class Worker {
   // sinks); false if not (the caller marks it again).
   bool try_service(EngineStream& s) noexcept;
   bool frames_in_order_from_here(const EngineStream& s) const noexcept;
-  void help_peers(std::int64_t now) noexcept;
-  bool peer_waiting(std::int64_t now) const noexcept;  // a peer has marks, none stuck yet
+  // Services the marked streams of every peer whose marks have waited steal_after_ns_; true if
+  // some peer has marks that are not stuck yet (look again soon).
+  bool help_peers(std::int64_t now) noexcept;
   void finish_at_stop(EngineStream& s) noexcept;
   void service(EngineStream& s) noexcept;
   void take_phonemes(EngineStream& s) noexcept;
@@ -141,6 +142,7 @@ class Worker {
   std::uint64_t next_cut(const EngineStream& s, std::uint64_t want) const noexcept;
   void emit(EngineStream& s) noexcept;
   void announce_frames() noexcept;  // rings the sinks if emit() queued frames since the last time
+  void ring_sinks() noexcept;
   void finish(EngineStream& s, std::int64_t arrival_ns) noexcept;
   void publish_counters(EngineStream& s) noexcept;
 
@@ -153,8 +155,7 @@ class Worker {
   ReadyStreams& inbox_;
   Wakeup& finished_signal_;
   WorkerLoad load_;  // worker-written; read after join
-  bool frames_unannounced_ = false;  // emit() queued frames no sink has been rung for
-  std::size_t unannounced_count_ = 0;  // how many
+  std::size_t unannounced_count_ = 0;  // frames emit() queued that no sink has been rung for
   std::vector<Worker*> peers_;
   std::int64_t steal_after_ns_ = 0;  // 0: no helping
   std::atomic<bool> stopping_{false};

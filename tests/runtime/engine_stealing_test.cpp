@@ -48,20 +48,6 @@ std::unique_ptr<engine::ReplayFeeder> start_realtime(engine::Engine& e, sinks::M
   return feeder;
 }
 
-// Hands `n` samples of `u`, tiled, from stream sample `at` on, to `in` at once (4096 a block);
-// appends them to `keep` if given.
-void push_tiled(engine::StreamInput& in, const Utterance& u, std::uint64_t& at, std::size_t n,
-                std::vector<float>* keep = nullptr) {
-  std::vector<float> block(n);
-  for (std::size_t i = 0; i < n; ++i) block[i] = u.clip.samples[(at + i) % u.clip.samples.size()];
-  for (std::size_t off = 0; off < n; off += 4096) {
-    const std::size_t k = std::min<std::size_t>(4096, n - off);
-    REQUIRE(in.push_audio(std::span<const float>(block).subspan(off, k), at + off, rt::steady_now_ns()));
-  }
-  if (keep != nullptr) keep->insert(keep->end(), block.begin(), block.end());
-  at += n;
-}
-
 // Two workers. Stream 0 (worker 0) gets bursts of seconds of audio at once: worker 0 then spends
 // milliseconds in one service. Streams 1 (worker 1) and 2, 3 (worker 0) play `u` in real time.
 StealingRun run_with_heavy_neighbour(const Utterance& u, double steal_after_seconds) {

@@ -5,7 +5,6 @@
 #include <cstdio>
 
 #include "engine_test_support.h"
-#include "runtime/rt/wall_clock.h"
 
 using namespace jali;
 using namespace jali::test;
@@ -207,13 +206,8 @@ TEST_CASE("seconds of audio queued at once reach the sink whole: a long service 
   const auto id = e.add_stream(sc);
   sinks::MemorySink sink(false);
   e.add_sink(sink);
-  const auto total = static_cast<std::size_t>(40.0 * u.clip.sample_rate);
-  std::vector<float> audio(total);
-  for (std::size_t i = 0; i < total; ++i) audio[i] = u.clip.samples[i % u.clip.samples.size()];
-  for (std::size_t at = 0; at < total; at += 4096) {
-    const std::size_t n = std::min<std::size_t>(4096, total - at);
-    REQUIRE(e.input(id).push_audio(std::span<const float>(audio).subspan(at, n), at, rt::steady_now_ns()));
-  }
+  std::uint64_t at = 0;
+  push_tiled(e.input(id), u, at, static_cast<std::size_t>(40.0 * u.clip.sample_rate));
   e.input(id).end_of_input(rt::steady_now_ns());
   e.start();  // everything is in flight when the worker first looks: one service
   REQUIRE(e.wait_finished(std::chrono::seconds(120)));

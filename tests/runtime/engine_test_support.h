@@ -1,7 +1,9 @@
 #pragma once
 // Shared by the engine tests: the dev corpus, the offline reference (render_aligned_speech with running
-// statistics: what `jali render --stats running` computes), an engine run over file replay, and
-// frame comparisons.
+// statistics: what `jali render --stats running` computes), an engine run over file replay, audio
+// handed over in bursts, and frame comparisons.
+#include <catch2/catch.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -12,6 +14,7 @@
 #include "runtime/engine/engine.h"
 #include "runtime/engine/replay_feeder.h"
 #include "runtime/offline_render.h"
+#include "runtime/rt/wall_clock.h"
 #include "runtime/sinks/memory_sink.h"
 #include "runtime/sources/phoneme_file.h"
 
@@ -55,6 +58,20 @@ inline engine::ReplayStream aligned_replay(engine::StreamInput& input, const Utt
   r.phonemes = u.speech.phonemes;
   r.aligner_lag_seconds = aligner_lag;
   return r;
+}
+
+// Hands `n` samples of `u`, tiled, from stream sample `at` on, to `in` at once (4096 a block,
+// all stamped now: seconds of audio in flight together); appends them to `keep` if given.
+inline void push_tiled(engine::StreamInput& in, const Utterance& u, std::uint64_t& at, std::size_t n,
+                       std::vector<float>* keep = nullptr) {
+  std::vector<float> block(n);
+  for (std::size_t i = 0; i < n; ++i) block[i] = u.clip.samples[(at + i) % u.clip.samples.size()];
+  for (std::size_t off = 0; off < n; off += 4096) {
+    const std::size_t k = std::min<std::size_t>(4096, n - off);
+    REQUIRE(in.push_audio(std::span<const float>(block).subspan(off, k), at + off, rt::steady_now_ns()));
+  }
+  if (keep != nullptr) keep->insert(keep->end(), block.begin(), block.end());
+  at += n;
 }
 
 struct EngineRun {
