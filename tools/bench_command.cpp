@@ -72,6 +72,7 @@ int run_bench_command(int argc, char** argv) {
   app.add_option("--steal-after", s.steal_after_ms, "work stealing: a worker helps a peer whose streams waited this long (ms; 0 = never; default 0.5)")->check(CLI::Range(0.0, 1000.0));
   app.add_option("--hold-cpu", s.hold_cpu_ms, "real time: hold the first CPU this long (ms) every --hold-every with a SCHED_FIFO 99 thread, workers pinned, as a host taking a vCPU away (0 = off)")->check(CLI::Range(0.0, 1000.0));
   app.add_option("--hold-every", s.hold_every_ms, "--hold-cpu: period of the holds (ms, default 200)")->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--cpu-latency", s.cpu_latency_us, "real time: CPU latency QoS to hold during the run (us; 0 = idle CPUs poll instead of halting, the default; -1 = no request)")->check(CLI::Range(-1, 100000));
   app.add_option("--feeder-tick", s.feeder_tick_ms, "real time: simulated devices served on this tick (ms; 0 = one wake per block)")->check(CLI::Range(0.0, 100.0));
   app.add_option("--audio", s.audio, "speech audio (default: bundled human_alsa_front_left.wav)");
   app.add_option("--phonemes", s.phonemes, "its aligned phonemes (TextGrid or JSON lines)");

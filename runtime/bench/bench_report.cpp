@@ -57,7 +57,7 @@ nlohmann::json to_json(const BenchResult& r) {
                    {"profile", s.profile}, {"mode", s.realtime ? "realtime" : "max"},
                    {"deadline_ms", s.deadline_ms}, {"aligner_lag_ms", s.aligner_lag_ms},
                    {"block", s.block}, {"feeder_tick_ms", s.feeder_tick_ms}, {"steal_after_ms", s.steal_after_ms},
-                   {"hold_cpu_ms", s.hold_cpu_ms}, {"hold_every_ms", s.hold_every_ms},
+                   {"hold_cpu_ms", s.hold_cpu_ms}, {"hold_every_ms", s.hold_every_ms}, {"cpu_latency_us", s.cpu_latency_us},
                    {"rt_priority", s.realtime_priority}, {"in_phase", s.in_phase}, {"capacity_trials", s.capacity_trials}, {"material", r.material},
                    {"cores", std::thread::hardware_concurrency()}};
   return j;

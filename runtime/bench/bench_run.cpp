@@ -21,6 +21,7 @@
 #include "runtime/input_error.h"
 #include "runtime/offline_render.h"
 #include "runtime/rt/cpu_affinity.h"
+#include "runtime/rt/cpu_latency_request.h"
 #include "runtime/rt/huge_page_heap.h"
 #include "runtime/rt/wall_clock.h"
 #include "runtime/voice_pipeline.h"
@@ -95,6 +96,7 @@ void validate(const BenchSettings& s) {
   if (!(s.steal_after_ms >= 0.0 && s.steal_after_ms <= 1000.0)) throw InputError("--steal-after must be in 0..1000 ms");
   if (!(s.feeder_tick_ms >= 0.0 && s.feeder_tick_ms <= 100.0)) throw InputError("--feeder-tick must be in 0..100 ms");
   if (s.realtime_priority < 0 || s.realtime_priority > 99) throw InputError("--rt-priority must be in 0..99");
+  if (s.cpu_latency_us < -1 || s.cpu_latency_us > 100000) throw InputError("--cpu-latency must be in 0..100000 us, or -1 for no request");
 }
 
 BenchMaterial load(const BenchSettings& s) {
@@ -217,6 +219,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   pc.stall_threshold_seconds = s.deadline_ms / 2000.0;
   pc.realtime_priority = s.realtime_priority > 0 ? 90 : 0;
   rt::PlatformStallProbe probe(pc);
+  const rt::CpuLatencyRequest cpu_latency(s.realtime ? s.cpu_latency_us : -1);
   const double cpu0 = cpu_seconds_now();
   const auto t0 = std::chrono::steady_clock::now();
   if (s.realtime) probe.start();
@@ -231,6 +234,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   }
   feeder.start();
   if (rc.realtime_priority > 0) r.scheduling += ", " + feeder.scheduling() + " (replay feeder)";
+  if (s.realtime) r.scheduling += "; " + cpu_latency.text();
   // Real time: the audio's length plus slack; --max: generous, a stuck run still ends.
   const auto budget = std::chrono::milliseconds(static_cast<long>(1000.0 * (s.realtime ? s.seconds + 30.0 : 600.0 + s.seconds * s.streams)));
   const bool finished = engine.wait_finished(budget);

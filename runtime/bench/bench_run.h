@@ -38,6 +38,10 @@ struct BenchSettings {
   // deadline_misses, or use strict_misses.
   double hold_cpu_ms = 0.0;
   double hold_every_ms = 200.0;
+  // Real time: the CPU latency QoS asked for while a run lasts (rt::CpuLatencyRequest), µs;
+  // 0 = idle CPUs poll instead of halting, as cyclictest asks by default; -1 = no request (the
+  // machine as it idles).
+  int cpu_latency_us = 0;
   // --find-capacity: a trial passes with zero drops and no deadline miss outside a platform
   // stall (the default: on a shared host the stalls are the neighbours'), or, strict, zero misses.
   bool strict_misses = false;

@@ -80,9 +80,14 @@ TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema
   CHECK(s["rt_priority"] == 50);
   CHECK(s["feeder_tick_ms"] == 0.5);
   CHECK(s["steal_after_ms"] == 0.5);
-  // What the scheduler granted (SCHED_FIFO where permitted, else normal and why).
+  CHECK(s["cpu_latency_us"] == 0);
+  // What the scheduler granted (SCHED_FIFO where permitted, else normal and why), and the CPU
+  // latency QoS request held during the run (granted as root, else refused and why).
   CHECK(j["scheduling"].is_string());
-  CHECK(!j["scheduling"].get<std::string>().empty());
+  const std::string scheduling = j["scheduling"].get<std::string>();
+  CHECK(!scheduling.empty());
+  CHECK((scheduling.find("CPU latency QoS 0 us (idle CPUs poll)") != std::string::npos ||
+         scheduling.find("CPU latency QoS 0 us not granted (") != std::string::npos));
   // The platform measured alongside: stalls of a real-time probe, and how the misses split.
   const json& p = j["platform"];
   REQUIRE(p.is_object());
@@ -161,6 +166,18 @@ TEST_CASE("bench: bad input is refused with a message") {
   CHECK(r.err.find("nosuch") != std::string::npos);
   r = jali::test::run_jali("bench --max --realtime");
   CHECK(r.exit_code != 0);
+  r = jali::test::run_jali("bench --cpu-latency -2 --seconds 1");
+  CHECK(r.exit_code != 0);
+  CHECK(r.err.find("--cpu-latency") != std::string::npos);
+}
+
+TEST_CASE("bench: --cpu-latency -1 runs without a CPU latency request and says so") {
+  const auto r = jali::test::run_jali("bench --seconds 1 --cpu-latency -1 --json");
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  CHECK(j["settings"]["cpu_latency_us"] == -1);
+  CHECK(j["scheduling"].get<std::string>().find("CPU latency QoS not requested") != std::string::npos);
+  CHECK(j["frames"].get<std::uint64_t>() > 0);
 }
 
 TEST_CASE("bench: histogram values are exact below 128 and within 1/128 above; quantiles by rank") {

@@ -1,6 +1,6 @@
 // `jali live --phonemes-from osc`: phoneme events sent with liblo's oscsend to --listen reach the
 // live stream (JACK dummy server as the capture device): the exit line counts them, and the
-// MBP viseme rises around the M that was sent.
+// MBP viseme rises around the M that was sent; the threads line reports the --cpu-latency request.
 #include <catch2/catch.hpp>
 
 #include <chrono>
@@ -30,7 +30,7 @@ TEST_CASE("jali live --phonemes-from osc: oscsend phonemes shape the live frames
   const std::string port = "39694";
   const auto csv = dir / "live.csv", err = dir / "live.err", rc = dir / "live.rc";
   const std::string live = std::string(JALI_BINARY) + " live --device system --client-name " + client +
-                           " --phonemes-from osc --listen 127.0.0.1:" + port + " --seconds 5 --csv '" +
+                           " --phonemes-from osc --listen 127.0.0.1:" + port + " --seconds 5 --cpu-latency 0 --csv '" +
                            csv.string() + "'";
   REQUIRE(std::system(("( timeout 60 " + live + " 2>'" + err.string() + "'; echo $? > '" + rc.string() + "' ) &").c_str()) == 0);
   for (int i = 0; i < 100 && !has_ports(client); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -52,6 +52,9 @@ TEST_CASE("jali live --phonemes-from osc: oscsend phonemes shape the live frames
   // The worker's scheduling is reported: SCHED_FIFO 50 by default, or why it was refused.
   CHECK((log.find("jali live: threads: SCHED_FIFO 50 (workers), 49 (sinks)") != std::string::npos ||
          log.find("jali live: threads: normal (SCHED_FIFO 50: ") != std::string::npos));
+  // --cpu-latency 0: the CPU latency QoS request is held (as root) or refused with the reason.
+  CHECK((log.find("; CPU latency QoS 0 us (idle CPUs poll)") != std::string::npos ||
+         log.find("; CPU latency QoS 0 us not granted (") != std::string::npos));
 
   // MBP (column 4 + index 18 of the 21 visemes) peaks inside 2.4..2.7 s.
   std::istringstream in(jali::test::slurp(csv));

@@ -21,10 +21,13 @@ TEST_CASE("jali stream --realtime --osc to jali dump: every frame arrives, none 
   std::this_thread::sleep_for(std::chrono::milliseconds(700));  // the receiver binds first
   const std::string base = corpus("espeak_bilabial");
   const auto r = run_jali("stream " + base + ".wav --phonemes " + base +
-                          ".TextGrid --latency 40 --realtime --osc 127.0.0.1:" + port + " --profile native");
+                          ".TextGrid --latency 40 --realtime --cpu-latency 0 --osc 127.0.0.1:" + port + " --profile native");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(r.err.find("111 frames published, 0 dropped") != std::string::npos);
+  // The CPU latency QoS request is held (as root) or refused with the reason, and said so.
+  CHECK((r.err.find("; CPU latency QoS 0 us (idle CPUs poll)") != std::string::npos ||
+         r.err.find("; CPU latency QoS 0 us not granted (") != std::string::npos));
   std::this_thread::sleep_for(std::chrono::milliseconds(5000));  // dump ends after --seconds
   const auto doc = nlohmann::json::parse(jali::test::slurp(dump_json));
   std::printf("jali dump of jali stream --realtime: %s\n", doc.dump().c_str());

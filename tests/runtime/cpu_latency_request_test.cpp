@@ -1,0 +1,75 @@
+// The CPU latency QoS request (rt::CpuLatencyRequest): while it lives, the kernel's limit is at
+// most what was asked and this process holds the device open; destroyed (also after a move), the
+// file is closed, which is how the kernel withdraws a request. Other processes (a `jali bench`
+// of another test) may hold requests of their own at the same time, so the limit is checked
+// only from above. Needs root (the device is 0600), which CI has; elsewhere only the refusal is
+// checked.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <utility>
+
+#include "runtime/rt/cpu_latency_request.h"
+
+using namespace jali;
+
+namespace {
+
+// Open files of this process on the CPU latency QoS device.
+int open_requests() {
+  int n = 0;
+  std::error_code ec;
+  for (const auto& fd : std::filesystem::directory_iterator("/proc/self/fd", ec))
+    if (std::filesystem::read_symlink(fd.path(), ec) == "/dev/cpu_dma_latency") ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("cpu latency request: no request asks nothing", "[rt][cpu-latency]") {
+  const int before = open_requests();
+  const rt::CpuLatencyRequest none;
+  CHECK_FALSE(none.granted());
+  CHECK(none.refused().empty());
+  CHECK(none.text() == "CPU latency QoS not requested");
+  const rt::CpuLatencyRequest negative(-1);
+  CHECK_FALSE(negative.granted());
+  CHECK(negative.text() == "CPU latency QoS not requested");
+  CHECK(open_requests() == before);
+}
+
+TEST_CASE("cpu latency request: the kernel holds the limit while the request lives", "[rt][cpu-latency]") {
+  if (geteuid() != 0) {
+    const rt::CpuLatencyRequest refused(0);
+    CHECK_FALSE(refused.granted());
+    CHECK(refused.text().find("not granted (/dev/cpu_dma_latency: ") != std::string::npos);
+    WARN("not root: /dev/cpu_dma_latency cannot be opened for writing; the granted part is not run");
+    return;
+  }
+  REQUIRE(open_requests() == 0);
+  {
+    rt::CpuLatencyRequest request(0);
+    REQUIRE(request.granted());
+    CHECK(request.text() == "CPU latency QoS 0 us (idle CPUs poll)");
+    CHECK(rt::current_cpu_latency_limit_us() == 0);
+    CHECK(open_requests() == 1);
+    rt::CpuLatencyRequest moved = std::move(request);
+    CHECK(moved.granted());
+    CHECK_FALSE(request.granted());
+    CHECK(open_requests() == 1);
+    CHECK(rt::current_cpu_latency_limit_us() == 0);
+  }
+  CHECK(open_requests() == 0);
+  {
+    const rt::CpuLatencyRequest loose(150);
+    CHECK(loose.granted());
+    CHECK(loose.text() == "CPU latency QoS 150 us");
+    const int limit = rt::current_cpu_latency_limit_us();
+    CHECK(limit >= 0);
+    CHECK(limit <= 150);
+    CHECK(open_requests() == 1);
+  }
+  CHECK(open_requests() == 0);
+}
