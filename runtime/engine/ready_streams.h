@@ -12,20 +12,24 @@
 // slot. A mark landing after take() cleared its word sets the bit anew and rings again, so no
 // input is ever left unserviced.
 //
-// Threads: add_slot() on the control thread before any mark(); mark() from any thread (never
-// allocates, locks or blocks: one fetch_or, plus a semaphore post only when the worker sleeps);
+// Threads: add_slot() and set_helpers() on the control thread before any mark(); mark() from any
+// thread (never allocates, locks or blocks: one fetch_or, plus a semaphore post only when the
+// worker sleeps, and while marks are pending a clock read);
 // wait() on the owning worker only; take() on the owner or on a worker helping it (work
 // stealing: each marked slot goes to exactly one of them, whichever exchanges its word first).
 //
 // Work stealing needs to know when the owner has stopped taking: pending_since_ns() is the
 // steady-clock time of the first mark after the last take (0: nothing marked since). A worker
-// whose CPU the host holds, or that is deep in a long pass, leaves it growing.
+// whose CPU the host holds, or that is deep in a long pass, leaves it growing. A helper notices
+// after its own passes; one whose own streams are quiet has no passes and sleeps, so mark() also
+// rings the helpers (set_helpers) once the marks have waited longer than the stealing threshold.
 #include <atomic>
 #include <bit>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "runtime/engine/wakeup.h"
 #include "runtime/rt/wall_clock.h"
@@ -50,9 +54,17 @@ class ReadyStreams {
   }
   std::size_t slots() const noexcept { return slots_; }
 
+  // Control thread, before any mark(): the inboxes of the workers that help this one, rung by
+  // mark() while marks have waited `stuck_after_ns` or longer (the steal threshold).
+  void set_helpers(std::vector<ReadyStreams*> helpers, std::int64_t stuck_after_ns) {
+    helpers_ = std::move(helpers);
+    stuck_after_ns_ = stuck_after_ns;
+  }
+
   // Any thread.
   void mark(std::uint32_t slot) noexcept {
     if (set_bit(slot)) bell_.ring();
+    if (!helpers_.empty()) call_helpers_if_stuck();
   }
   // The owner, for a slot it could not serve this pass (a helper was serving it, or the sinks had
   // not yet taken the helper's frames of it): marked again
@@ -64,8 +76,8 @@ class ReadyStreams {
 
   // Worker: sleeps until something was marked or rung.
   void wait() noexcept { bell_.wait(); }
-  // Worker: as wait(), giving up after `timeout`.
-  void wait_for(std::chrono::microseconds timeout) noexcept { bell_.wait_for(timeout); }
+  // Worker: as wait(), giving up after `timeout`. True if rung.
+  bool wait_for(std::chrono::microseconds timeout) noexcept { return bell_.wait_for(timeout); }
   // Worker: calls fn(slot) for every slot marked since the last take, in slot order, clearing
   // the marks first (a stream marked again while fn runs is taken by the next pass).
   template <typename Fn>
@@ -99,6 +111,15 @@ class ReadyStreams {
     return true;
   }
 
+  // The owner has left marks waiting past the threshold: wake the helpers, which may be asleep
+  // with nothing of their own to do. A clock read only while something is pending; a ring of a
+  // helper that is awake is one atomic increment.
+  void call_helpers_if_stuck() noexcept {
+    const std::int64_t since = pending_since_ns_.load(std::memory_order_relaxed);
+    if (since == 0 || rt::steady_now_ns() - since < stuck_after_ns_) return;
+    for (ReadyStreams* helper : helpers_) helper->ring();
+  }
+
   std::unique_ptr<std::atomic<std::uint64_t>[]> bits_;
   std::size_t words_ = 0;
   std::size_t slots_ = 0;
@@ -106,6 +127,8 @@ class ReadyStreams {
   // burning its core for the 10 000-iteration default, and its neighbours (sink, feeder) lose.
   Wakeup bell_{kWorkerSpins};
   std::atomic<std::int64_t> pending_since_ns_{0};
+  std::vector<ReadyStreams*> helpers_;
+  std::int64_t stuck_after_ns_ = 0;
   static constexpr int kWorkerSpins = 256;
 };
 

@@ -75,6 +75,11 @@ void Worker::set_peers(std::vector<Worker*> peers, double steal_after_seconds) {
   if (thread_.joinable()) throw std::logic_error("Worker::set_peers: already running");
   peers_ = std::move(peers);
   steal_after_ns_ = steal_after_seconds > 0.0 ? std::llround(steal_after_seconds * 1e9) : 0;
+  // Marks of ours that wait too long wake the peers, so one asleep with nothing of its own helps.
+  std::vector<ReadyStreams*> helpers;
+  if (steal_after_ns_ > 0)
+    for (Worker* peer : peers_) helpers.push_back(&peer->inbox_);
+  inbox_.set_helpers(std::move(helpers), steal_after_ns_);
 }
 
 Worker::~Worker() { stop(); }

@@ -14,7 +14,8 @@
 //
 // Work stealing: after its own pass, a worker looks at its peers' inboxes; one whose marks have
 // waited longer than EngineConfig::steal_after_seconds (its CPU held by the host, or a long pass)
-// gets help: the helper takes the marked slots and services those streams itself. A stream is
+// gets help: the helper takes the marked slots and services those streams itself (a helper asleep
+// for want of its own input is rung by those marks: ReadyStreams::set_helpers). A stream is
 // serviced by one worker at a time (EngineStream::busy, a try-lock: whoever cannot take it marks
 // it again instead of waiting), and a worker services a stream only once every frame the previous
 // one queued for it has been taken by the sinks (SinkRunner::taken), so frames leave in order.

@@ -183,3 +183,47 @@ TEST_CASE("work stealing: a stream its owner finds on the helper is put off, the
   // What must hold either way is asserted above: A's frames are whole, in order and unchanged.
   if (loads[0].deferred_services == 0) WARN("the owner never found A on its helper this run");
 }
+
+TEST_CASE("work stealing: a worker with only quiet streams is woken to help a stuck peer", "[engine][stealing]") {
+  // Worker 1's one stream Q never gets input, so nothing of its own wakes it. Worker 0 is held in
+  // H's bursts while L (also worker 0) plays in real time: L's marks wait, and it is L's own
+  // producer that rings worker 1 once they have waited past the threshold.
+  const Utterance u = load_utterance("human_alsa_front_left");
+  const std::vector<Frame> offline = offline_frames(u);
+  for (const double steal_after : {0.0005, 0.0}) {
+    INFO("steal after " << steal_after << " s");
+    engine::EngineConfig ec;
+    ec.workers = 2;
+    ec.steal_after_seconds = steal_after;
+    sinks::MemorySink sink;
+    engine::Engine e(ec);
+    const auto heavy = e.add_stream(stream_on(u, 0, 40.0));
+    const auto quiet = e.add_stream(stream_on(u, 1, 1.0));
+    const auto light = e.add_stream(stream_on(u, 0, 20.0));
+    const auto feeder = start_realtime(e, sink, {aligned_replay(e.input(light), u)});
+    const double play_seconds = static_cast<double>(u.clip.samples.size()) / u.clip.sample_rate;
+    std::uint64_t first = 0;
+    for (int b = 0; b < 3; ++b) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(0.25 * play_seconds));
+      push_tiled(e.input(heavy), u, first, static_cast<std::size_t>(12.0 * u.clip.sample_rate));
+    }
+    e.input(heavy).end_of_input(rt::steady_now_ns());
+    feeder->join();
+    e.input(quiet).end_of_input(rt::steady_now_ns());
+    REQUIRE(e.wait_finished(std::chrono::seconds(120)));
+    e.stop();
+    const std::vector<Frame> got = sink.frames(light);
+    CHECK(got.size() == offline.size());
+    CHECK(max_abs_diff(got, offline) <= 1e-6);
+    CHECK(sink.check(light).index_breaks == 0);
+    CHECK(e.stats().streams[light].frames_dropped == 0);
+    CHECK(e.stats().streams[light].audio_blocks_dropped == 0);
+    const auto loads = e.worker_loads();
+    std::printf("quiet helper, stealing after %.1f ms: %llu services helped\n", steal_after * 1e3,
+                static_cast<unsigned long long>(loads[1].helped_services));
+    if (steal_after > 0.0)
+      CHECK(loads[1].helped_services > 0);
+    else
+      CHECK(loads[1].helped_services == 0);
+  }
+}

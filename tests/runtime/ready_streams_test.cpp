@@ -133,6 +133,28 @@ TEST_CASE("ready streams: remark is taken by the next pass but does not ring", "
   CHECK(taken(r) == std::vector<std::uint32_t>{1});
 }
 
+TEST_CASE("ready streams: marks that wait past the threshold ring the helpers, fresh ones do not", "[engine][ready]") {
+  ReadyStreams owner, helper;
+  for (int i = 0; i < 2; ++i) owner.add_slot();
+  owner.set_helpers({&helper}, 2'000'000);  // 2 ms
+  owner.mark(0);
+  CHECK_FALSE(helper.wait_for(std::chrono::microseconds(0)));  // just marked: the owner's turn
+  std::this_thread::sleep_for(std::chrono::milliseconds(3));
+  owner.mark(0);  // already marked, not yet taken for 3 ms: the helper is called
+  CHECK(helper.wait_for(std::chrono::microseconds(0)));
+  owner.mark(1);  // a new slot while the old mark still waits: called again
+  CHECK(helper.wait_for(std::chrono::microseconds(0)));
+  CHECK(taken(owner) == std::vector<std::uint32_t>{0, 1});
+  owner.mark(1);  // taken since: waiting anew, not stuck
+  CHECK_FALSE(helper.wait_for(std::chrono::microseconds(0)));
+  CHECK(taken(owner) == std::vector<std::uint32_t>{1});
+  owner.set_helpers({}, 0);  // stealing off: nobody is called
+  owner.mark(0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(3));
+  owner.mark(0);
+  CHECK_FALSE(helper.wait_for(std::chrono::microseconds(0)));
+}
+
 TEST_CASE("ready streams: an owner and a helper taking at once get each mark exactly once", "[engine][ready]") {
   constexpr int kSlots = 200, kRounds = 2000;
   ReadyStreams r;
