@@ -50,6 +50,7 @@ nlohmann::json to_json(const BenchResult& r) {
                       {"deferred_services", r.deferred_services},
                       {"cpu_ms_per_stream_second", r.audio_seconds > 0 ? 1e3 * r.worker_cpu_seconds / r.audio_seconds : 0.0}};
   j["cpu_holds"] = r.cpu_holds;
+  if (s.realtime) j["idle_halts"] = r.idle_halts;
   j["platform"] = {{"stalls", r.platform_stalls}, {"max_late_ms", r.platform_max_late_ms},
                    {"explained_misses", r.explained_misses},
                    {"engine_misses", r.deadline_misses - r.explained_misses}};
@@ -89,10 +90,12 @@ std::string format_table(const BenchResult& r) {
   if (s.hold_cpu_ms > 0.0)
     o += fmt("  disturbance: the first CPU held %.1f ms every %.0f ms, %.0f times (--hold-cpu; its misses count as in a stall)\n",
              s.hold_cpu_ms, s.hold_every_ms, static_cast<double>(r.cpu_holds));
-  if (s.realtime)
+  if (s.realtime) {
     o += fmt("  platform: real-time probe held off the CPU up to %.3f ms, %.0f stall(s) > D/2; misses in a stall or its recovery %.0f, outside %.0f\n",
              r.platform_max_late_ms, static_cast<double>(r.platform_stalls), static_cast<double>(r.explained_misses),
              static_cast<double>(r.deadline_misses - r.explained_misses));
+    if (r.idle_halts >= 0) o += fmt("  idle CPUs halted %.0f times during the run (cpuidle states deeper than polling)\n", static_cast<double>(r.idle_halts));
+  }
   o += fmt("  audio %.1f s in %.2f s wall; CPU %.0f %% of a core; real-time factor %.1fx per core", r.audio_seconds,
            r.wall_seconds, r.cpu_percent, r.realtime_factor);
   o += s.realtime ? " (paced: not a throughput figure)\n"

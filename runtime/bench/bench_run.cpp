@@ -23,6 +23,7 @@
 #include "runtime/rt/cpu_affinity.h"
 #include "runtime/rt/cpu_latency_request.h"
 #include "runtime/rt/huge_page_heap.h"
+#include "runtime/rt/idle_halts.h"
 #include "runtime/rt/wall_clock.h"
 #include "runtime/voice_pipeline.h"
 
@@ -220,6 +221,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   pc.realtime_priority = s.realtime_priority > 0 ? 90 : 0;
   rt::PlatformStallProbe probe(pc);
   const rt::CpuLatencyRequest cpu_latency(s.realtime ? s.cpu_latency_us : -1);
+  const std::int64_t halts0 = s.realtime ? rt::idle_halts_so_far() : -1;
   const double cpu0 = cpu_seconds_now();
   const auto t0 = std::chrono::steady_clock::now();
   if (s.realtime) probe.start();
@@ -239,6 +241,8 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   const auto budget = std::chrono::milliseconds(static_cast<long>(1000.0 * (s.realtime ? s.seconds + 30.0 : 600.0 + s.seconds * s.streams)));
   const bool finished = engine.wait_finished(budget);
   const auto t1 = std::chrono::steady_clock::now();
+  const std::int64_t halts1 = halts0 >= 0 ? rt::idle_halts_so_far() : -1;
+  if (halts0 >= 0 && halts1 >= halts0) r.idle_halts = halts1 - halts0;
   feeder.stop();
   engine.stop();
   if (holder) {

@@ -99,6 +99,9 @@ struct BenchResult {
   std::uint64_t helped_services = 0;    // services of a peer's streams (work stealing)
   std::uint64_t deferred_services = 0;  // services put off while the stream was on a peer
   std::uint64_t cpu_holds = 0;          // --hold-cpu: holds made during the run
+  // Real time: entries of the CPUs into idle states deeper than polling during the run
+  // (rt::idle_halts_so_far); 0 while a 0 µs --cpu-latency request is held; -1: not known.
+  std::int64_t idle_halts = -1;
 };
 
 // The per-frame compute probe: one VoicePipeline on this thread, fed exactly up to each frame's

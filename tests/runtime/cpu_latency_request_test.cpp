@@ -3,15 +3,18 @@
 // file is closed, which is how the kernel withdraws a request. Other processes (a `jali bench`
 // of another test) may hold requests of their own at the same time, so the limit is checked
 // only from above. Needs root (the device is 0600), which CI has; elsewhere only the refusal is
-// checked.
+// checked. rt::idle_halts_so_far shows the effect: with 0 µs held, no CPU halts.
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
+#include <thread>
 #include <utility>
 
 #include "runtime/rt/cpu_latency_request.h"
+#include "runtime/rt/idle_halts.h"
 
 using namespace jali;
 
@@ -72,4 +75,16 @@ TEST_CASE("cpu latency request: the kernel holds the limit while the request liv
     CHECK(open_requests() == 1);
   }
   CHECK(open_requests() == 0);
+}
+
+TEST_CASE("cpu latency request: with 0 us held, idle CPUs do not halt", "[rt][cpu-latency]") {
+  if (geteuid() != 0 || rt::idle_halts_so_far() < 0) {
+    WARN("not root, or no cpuidle counters on this machine: not run");
+    return;
+  }
+  const rt::CpuLatencyRequest request(0);
+  REQUIRE(request.granted());
+  const std::int64_t before = rt::idle_halts_so_far();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // this thread idles its CPU
+  CHECK(rt::idle_halts_so_far() == before);
 }

@@ -88,6 +88,12 @@ TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema
   CHECK(!scheduling.empty());
   CHECK((scheduling.find("CPU latency QoS 0 us (idle CPUs poll)") != std::string::npos ||
          scheduling.find("CPU latency QoS 0 us not granted (") != std::string::npos));
+  // And the kernel kept to it: while the request was held no CPU entered an idle state deeper
+  // than polling (-1: this machine shows no cpuidle counters).
+  REQUIRE(j["idle_halts"].is_number_integer());
+  const auto halts = j["idle_halts"].get<std::int64_t>();
+  CHECK(halts >= -1);
+  if (scheduling.find("(idle CPUs poll)") != std::string::npos && halts >= 0) CHECK(halts == 0);
   // The platform measured alongside: stalls of a real-time probe, and how the misses split.
   const json& p = j["platform"];
   REQUIRE(p.is_object());
@@ -177,6 +183,7 @@ TEST_CASE("bench: --cpu-latency -1 runs without a CPU latency request and says s
   const json j = json::parse(r.out);
   CHECK(j["settings"]["cpu_latency_us"] == -1);
   CHECK(j["scheduling"].get<std::string>().find("CPU latency QoS not requested") != std::string::npos);
+  CHECK(j["idle_halts"].get<std::int64_t>() >= -1);  // idle CPUs may halt now: counted, not bounded
   CHECK(j["frames"].get<std::uint64_t>() > 0);
 }
 
