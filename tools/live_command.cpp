@@ -28,7 +28,6 @@
 #include "runtime/engine/engine.h"
 #include "runtime/engine/osc_ingest.h"
 #include "runtime/input_error.h"
-#include "runtime/rt/cpu_latency_request.h"
 #include "runtime/rt/wall_clock.h"
 #include "runtime/sinks/csv_sink.h"
 #include "runtime/sinks/jsonl_sink.h"
@@ -36,6 +35,7 @@
 #include "runtime/sources/phoneme_events_jsonl.h"
 #include "runtime/speech/recognizer_feed.h"
 #include "tools/command.h"
+#include "tools/cpu_latency_option.h"
 #include "tools/sink_options.h"
 
 namespace {
@@ -145,10 +145,7 @@ int run_live(int argc, char** argv) {
                  "SCHED_FIFO priority of the engine worker (sink one below); 0 = normal scheduling")
       ->check(CLI::Range(0, 99));
   int cpu_latency_us = -1;
-  app.add_option("--cpu-latency", cpu_latency_us,
-                 "hold a CPU latency QoS request while running (us; 0 = idle CPUs poll instead of halting: "
-                 "fewer late frames, more power; -1 = none, the default; needs root)")
-      ->check(CLI::Range(-1, 100000));
+  jali::cli::add_cpu_latency_option(app, cpu_latency_us);
   app.add_option("--phonemes-from", phonemes_from,
                  "where phoneme events come from: recognizer (pocketsphinx on the captured audio), "
                  "stdin (JSON lines), osc (OSC/UDP on --listen), none")
@@ -242,7 +239,7 @@ int run_live(int argc, char** argv) {
   const jali::rt::CpuLatencyRequest cpu_latency(cpu_latency_us);
   engine.start();
   std::fprintf(stderr, "jali live: threads: %s%s\n", engine.scheduling().c_str(),
-               cpu_latency_us >= 0 ? ("; " + cpu_latency.text()).c_str() : "");
+               jali::cli::cpu_latency_note(cpu_latency).c_str());
   std::optional<LineIngest> ingest;
   if (phonemes_from == "stdin") {
     ingest.emplace(STDIN_FILENO, engine.input(id));

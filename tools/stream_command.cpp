@@ -31,7 +31,6 @@
 #include "runtime/engine/engine.h"
 #include "runtime/engine/replay_feeder.h"
 #include "runtime/input_error.h"
-#include "runtime/rt/cpu_latency_request.h"
 #include "runtime/sinks/csv_sink.h"
 #include "runtime/sinks/jsonl_sink.h"
 #include "runtime/sinks/memory_sink.h"
@@ -40,6 +39,7 @@
 #include "runtime/speech/pocketsphinx_scoring.h"
 #include "coarticulation/notation.h"
 #include "tools/command.h"
+#include "tools/cpu_latency_option.h"
 #include "tools/sink_options.h"
 
 namespace {
@@ -140,10 +140,7 @@ int run_stream(int argc, char** argv) {
                  "SCHED_FIFO priority of the engine workers (sinks one below, --realtime replay one above); 0 = normal")
       ->check(CLI::Range(0, 99));
   int cpu_latency_us = -1;
-  app.add_option("--cpu-latency", cpu_latency_us,
-                 "hold a CPU latency QoS request while running (us; 0 = idle CPUs poll instead of halting; "
-                 "-1 = none, the default; needs root)")
-      ->check(CLI::Range(-1, 100000));
+  jali::cli::add_cpu_latency_option(app, cpu_latency_us);
   app.add_option("--block", block, "samples per replayed audio block")->check(CLI::Range(1, 65536));
   app.add_option("--stats", stats_mode, "JA/LI statistics (streaming uses running)")
       ->check(CLI::IsMember({"running", "global"}));
@@ -256,7 +253,7 @@ int run_stream(int argc, char** argv) {
   if (rt_priority > 0 || cpu_latency_us >= 0)
     std::fprintf(stderr, "jali stream: threads: %s%s%s\n", engine.scheduling().c_str(),
                  realtime ? (", replay " + feeder.scheduling()).c_str() : "",
-                 cpu_latency_us >= 0 ? ("; " + cpu_latency.text()).c_str() : "");
+                 jali::cli::cpu_latency_note(cpu_latency).c_str());
   const auto t0 = std::chrono::steady_clock::now();
   auto next_stats = t0 + std::chrono::duration<double>(stats_interval);
   bool interrupted = false;

@@ -36,6 +36,24 @@ engine::StreamConfig stream_on(const Utterance& u, int worker, double ring_secon
   return sc;
 }
 
+engine::EngineConfig two_workers(double steal_after_seconds) {
+  engine::EngineConfig ec;
+  ec.workers = 2;
+  ec.steal_after_seconds = steal_after_seconds;
+  return ec;
+}
+
+// The stream's frames at the sink equal `expected`, arrived in order (whichever worker queued
+// them), and none was dropped.
+void check_frames(const sinks::MemorySink& sink, engine::Engine& e, engine::StreamId id,
+                  const std::vector<Frame>& expected) {
+  const std::vector<Frame>& got = sink.frames(id);
+  CHECK(got.size() == expected.size());
+  CHECK(max_abs_diff(got, expected) <= 1e-6);
+  CHECK(sink.check(id).index_breaks == 0);
+  CHECK(e.stats().streams[id].frames_dropped == 0);
+}
+
 // Adds the sink, starts the engine and a real-time feeder of `replay`.
 std::unique_ptr<engine::ReplayFeeder> start_realtime(engine::Engine& e, sinks::MemorySink& sink,
                                                      std::vector<engine::ReplayStream> replay) {
@@ -51,11 +69,8 @@ std::unique_ptr<engine::ReplayFeeder> start_realtime(engine::Engine& e, sinks::M
 // Two workers. Stream 0 (worker 0) gets bursts of seconds of audio at once: worker 0 then spends
 // milliseconds in one service. Streams 1 (worker 1) and 2, 3 (worker 0) play `u` in real time.
 StealingRun run_with_heavy_neighbour(const Utterance& u, double steal_after_seconds) {
-  engine::EngineConfig ec;
-  ec.workers = 2;
-  ec.steal_after_seconds = steal_after_seconds;
   sinks::MemorySink sink;
-  engine::Engine e(ec);
+  engine::Engine e(two_workers(steal_after_seconds));
   constexpr double kBurstSeconds = 12.0;
   constexpr int kBursts = 6;
   const auto heavy = e.add_stream(stream_on(u, 0, kBurstSeconds * kBursts + 1.0));
@@ -135,10 +150,8 @@ TEST_CASE("work stealing: a stream its owner finds on the helper is put off, the
   // and takes A's next small blocks while worker 1 still holds A: it must put them off (mark
   // again, retry) and never service A beside the helper. Worker 1 is kept awake by L.
   const Utterance u = load_utterance("human_alsa_front_left");
-  engine::EngineConfig ec;
-  ec.workers = 2;
   sinks::MemorySink sink;
-  engine::Engine e(ec);
+  engine::Engine e(two_workers(engine::EngineConfig{}.steal_after_seconds));  // the default threshold
   // A's bursts are three times H's: worker 1, having taken A over during H's burst, is still on
   // it well after worker 0 is done with H and comes back for A's small blocks.
   const engine::StreamConfig sc = stream_on(u, 0, 120.0);
@@ -168,11 +181,7 @@ TEST_CASE("work stealing: a stream its owner finds on the helper is put off, the
   VoicePipeline reference(sc.pipeline);
   std::vector<Frame> expected;
   stream_complete(reference, a_audio, u.clip.sample_rate, {}, 4096, expected);
-  const std::vector<Frame> got = sink.frames(a);
-  CHECK(got.size() == expected.size());
-  CHECK(max_abs_diff(got, expected) <= 1e-6);
-  CHECK(sink.check(a).index_breaks == 0);
-  CHECK(e.stats().streams[a].frames_dropped == 0);
+  check_frames(sink, e, a, expected);
   const auto loads = e.worker_loads();
   std::printf("owner put off %llu services, helper helped %llu\n",
               static_cast<unsigned long long>(loads[0].deferred_services),
@@ -192,11 +201,8 @@ TEST_CASE("work stealing: a worker with only quiet streams is woken to help a st
   const std::vector<Frame> offline = offline_frames(u);
   for (const double steal_after : {0.0005, 0.0}) {
     INFO("steal after " << steal_after << " s");
-    engine::EngineConfig ec;
-    ec.workers = 2;
-    ec.steal_after_seconds = steal_after;
     sinks::MemorySink sink;
-    engine::Engine e(ec);
+    engine::Engine e(two_workers(steal_after));
     const auto heavy = e.add_stream(stream_on(u, 0, 40.0));
     const auto quiet = e.add_stream(stream_on(u, 1, 1.0));
     const auto light = e.add_stream(stream_on(u, 0, 20.0));
@@ -212,11 +218,7 @@ TEST_CASE("work stealing: a worker with only quiet streams is woken to help a st
     e.input(quiet).end_of_input(rt::steady_now_ns());
     REQUIRE(e.wait_finished(std::chrono::seconds(120)));
     e.stop();
-    const std::vector<Frame> got = sink.frames(light);
-    CHECK(got.size() == offline.size());
-    CHECK(max_abs_diff(got, offline) <= 1e-6);
-    CHECK(sink.check(light).index_breaks == 0);
-    CHECK(e.stats().streams[light].frames_dropped == 0);
+    check_frames(sink, e, light, offline);
     CHECK(e.stats().streams[light].audio_blocks_dropped == 0);
     const auto loads = e.worker_loads();
     std::printf("quiet helper, stealing after %.1f ms: %llu services helped\n", steal_after * 1e3,
