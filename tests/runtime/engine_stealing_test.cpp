@@ -196,22 +196,28 @@ TEST_CASE("work stealing: a stream its owner finds on the helper is put off, the
 TEST_CASE("work stealing: a worker with only quiet streams is woken to help a stuck peer", "[engine][stealing]") {
   // Worker 1's one stream Q never gets input, so nothing of its own wakes it. Worker 0 is held in
   // H's bursts while L (also worker 0) plays in real time: L's marks wait, and it is L's own
-  // producer that rings worker 1 once they have waited past the threshold.
+  // producer that rings worker 1 once they have waited past the threshold. That takes a second
+  // L block within one burst (the first starts the wait): bursts of 40 s of audio hold worker 0
+  // for ~40 ms in a release build, ~7 of L's 5.3 ms blocks (12 s bursts, ~12 ms, sometimes
+  // fitted between two blocks and nobody was called).
   const Utterance u = load_utterance("human_alsa_front_left");
   const std::vector<Frame> offline = offline_frames(u);
   for (const double steal_after : {0.0005, 0.0}) {
     INFO("steal after " << steal_after << " s");
     sinks::MemorySink sink;
     engine::Engine e(two_workers(steal_after));
-    const auto heavy = e.add_stream(stream_on(u, 0, 40.0));
+    constexpr double kBurstSeconds = 40.0;
+    constexpr int kBursts = 3;
+    // A ring for all of them: a sanitizer build is still on one burst when the next comes.
+    const auto heavy = e.add_stream(stream_on(u, 0, kBursts * kBurstSeconds + 1.0));
     const auto quiet = e.add_stream(stream_on(u, 1, 1.0));
     const auto light = e.add_stream(stream_on(u, 0, 20.0));
     const auto feeder = start_realtime(e, sink, {aligned_replay(e.input(light), u)});
     const double play_seconds = static_cast<double>(u.clip.samples.size()) / u.clip.sample_rate;
     std::uint64_t first = 0;
-    for (int b = 0; b < 3; ++b) {
+    for (int b = 0; b < kBursts; ++b) {
       std::this_thread::sleep_for(std::chrono::duration<double>(0.25 * play_seconds));
-      push_tiled(e.input(heavy), u, first, static_cast<std::size_t>(12.0 * u.clip.sample_rate));
+      push_tiled(e.input(heavy), u, first, static_cast<std::size_t>(kBurstSeconds * u.clip.sample_rate));
     }
     e.input(heavy).end_of_input(rt::steady_now_ns());
     feeder->join();
