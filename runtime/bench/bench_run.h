@@ -100,7 +100,8 @@ struct BenchResult {
   std::uint64_t deferred_services = 0;  // services put off while the stream was on a peer
   std::uint64_t cpu_holds = 0;          // --hold-cpu: holds made during the run
   // Real time: entries of the CPUs into idle states deeper than polling during the run
-  // (rt::idle_halts_so_far); 0 while a 0 µs --cpu-latency request is held; -1: not known.
+  // (rt::idle_halts_so_far); 0 while a 0 µs --cpu-latency request is held (but for a halt
+  // under way as it came, counted when it ends); -1: not known.
   std::int64_t idle_halts = -1;
 };
 

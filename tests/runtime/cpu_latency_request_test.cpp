@@ -84,7 +84,12 @@ TEST_CASE("cpu latency request: with 0 us held, idle CPUs do not halt", "[rt][cp
   }
   const rt::CpuLatencyRequest request(0);
   REQUIRE(request.granted());
+  // cpuidle counts a halt when it ends: a CPU halted as the request came is woken by it and
+  // counts that one halt once it runs again, which on a busy host can take a while.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const std::int64_t before = rt::idle_halts_so_far();
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // this thread idles its CPU
-  CHECK(rt::idle_halts_so_far() == before);
+  const std::int64_t after = rt::idle_halts_so_far();
+  CHECK(after >= before);
+  CHECK(after - before <= static_cast<std::int64_t>(std::thread::hardware_concurrency()));
 }

@@ -6,6 +6,7 @@
 
 #include <fstream>
 #include <random>
+#include <thread>
 
 #include "runtime/bench/bench_report.h"
 #include "runtime/bench/hdr_histogram.h"
@@ -89,11 +90,13 @@ TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema
   CHECK((scheduling.find("CPU latency QoS 0 us (idle CPUs poll)") != std::string::npos ||
          scheduling.find("CPU latency QoS 0 us not granted (") != std::string::npos));
   // And the kernel kept to it: while the request was held no CPU entered an idle state deeper
-  // than polling (-1: this machine shows no cpuidle counters).
+  // than polling (-1: this machine shows no cpuidle counters). cpuidle counts a halt when it
+  // ends, so a CPU halted as the request came may add one on waking: at most one per CPU.
   REQUIRE(j["idle_halts"].is_number_integer());
   const auto halts = j["idle_halts"].get<std::int64_t>();
   CHECK(halts >= -1);
-  if (scheduling.find("(idle CPUs poll)") != std::string::npos && halts >= 0) CHECK(halts == 0);
+  if (scheduling.find("(idle CPUs poll)") != std::string::npos && halts >= 0)
+    CHECK(halts <= static_cast<std::int64_t>(std::thread::hardware_concurrency()));
   // The platform measured alongside: stalls of a real-time probe, and how the misses split.
   const json& p = j["platform"];
   REQUIRE(p.is_object());
