@@ -241,8 +241,10 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   const auto budget = std::chrono::milliseconds(static_cast<long>(1000.0 * (s.realtime ? s.seconds + 30.0 : 600.0 + s.seconds * s.streams)));
   const bool finished = engine.wait_finished(budget);
   const auto t1 = std::chrono::steady_clock::now();
-  const std::int64_t halts1 = halts0 >= 0 ? rt::idle_halts_so_far() : -1;
-  if (halts0 >= 0 && halts1 >= halts0) r.idle_halts = halts1 - halts0;
+  if (halts0 >= 0) {
+    const std::int64_t halts1 = rt::idle_halts_so_far();
+    if (halts1 >= halts0) r.idle_halts = halts1 - halts0;
+  }
   feeder.stop();
   engine.stop();
   if (holder) {
