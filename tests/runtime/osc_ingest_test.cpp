@@ -327,8 +327,12 @@ TEST_CASE("an oscsend latency change neither re-emits nor skips frames", "[osc_i
   // Zero look-ahead: every frame inside the audio so far comes out at once.
   REQUIRE(oscsend(run.port, {"/jali/control/latency", "if", "0", "0"}) == 0);
   REQUIRE(net::test::eventually([&] { return stream_stats(run.e).controls_applied == 2; }));
+  // The control is counted when applied, the frames it releases a moment later in the same
+  // service (a TSan run read 50 of 74 in between): wait for them, then none more than expected.
+  const std::uint64_t expected_burst = released_frames(pos, rate, 0.0);
+  CHECK(net::test::eventually([&] { return frames_out(run.e) >= expected_burst; }));
   const std::uint64_t burst = frames_out(run.e);
-  CHECK(burst == released_frames(pos, rate, 0.0));
+  CHECK(burst == expected_burst);
   run.finish(audio, pos);
   std::printf("\nlatency control (espeak_bilabial): %llu frames at L 100 ms, %llu after raising L to 400 ms and "
               "pushing %.3f s more audio, %llu right after L 0; %zu frames in all (reference %zu)\n",
