@@ -211,7 +211,7 @@ int run_live(int argc, char** argv) {
   else
     sink = std::make_unique<jali::sinks::MemorySink>(false);
   engine.add_sink(*sink);
-  osc_and_meter.attach(sink_options, engine);
+  osc_and_meter.attach(sink_options, engine, fps, latency_ms);
   // The recognizer loads its model (about 0.2 s) before any audio flows.
   std::unique_ptr<jali::speech::RecognizerFeed> feed;
   if (phonemes_from == "recognizer") {

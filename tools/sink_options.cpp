@@ -16,10 +16,13 @@ void add_sink_options(CLI::App& app, SinkOptions& options, const std::string& me
   app.add_flag("--meter", options.meter, meter_help);
 }
 
-void OscAndMeterSinks::attach(const SinkOptions& options, engine::Engine& engine) {
+void OscAndMeterSinks::attach(const SinkOptions& options, engine::Engine& engine, double fps, double latency_ms) {
   if (!options.osc.empty()) {
+    net::EncoderConfig common;
+    common.fps = static_cast<float>(fps);
+    common.latency_ms = static_cast<float>(latency_ms);
     net::PublisherConfig pc;
-    pc.destinations = net::destinations_from_options(options.osc, options.profiles, options.maps);
+    pc.destinations = net::destinations_from_options(options.osc, options.profiles, options.maps, common);
     osc_ = std::make_unique<sinks::OscPublisherSink>(std::move(pc));
     engine.add_sink(*osc_);
   }

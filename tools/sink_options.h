@@ -34,9 +34,10 @@ void add_sink_options(CLI::App& app, SinkOptions& options, const std::string& me
 class OscAndMeterSinks {
  public:
   // Builds the sinks `options` asks for (none, the publisher, the meter or both, in that
-  // order) and adds them to `engine`, which has not started. Throws jali::InputError for a bad
-  // --osc / --profile / --map or a socket that cannot be opened.
-  void attach(const SinkOptions& options, engine::Engine& engine);
+  // order) and adds them to `engine`, which has not started. `fps` and `latency_ms` (the
+  // command's --fps and look-ahead) are what the native profile's /jali/announce states.
+  // Throws jali::InputError for a bad --osc / --profile / --map or a socket that cannot be opened.
+  void attach(const SinkOptions& options, engine::Engine& engine, double fps, double latency_ms);
 
   // With --osc: one line "<command>: osc: N frames published, ..." on stderr. After engine.stop().
   void print_exit_stats(const char* command) const;

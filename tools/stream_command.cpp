@@ -236,7 +236,7 @@ int run_stream(int argc, char** argv) {
     sink = std::make_unique<jali::sinks::MemorySink>(false);  // statistics only
   }
   engine.add_sink(*sink);
-  osc_and_meter.attach(sink_options, engine);
+  osc_and_meter.attach(sink_options, engine, fps, latency_ms);
 
   jali::engine::ReplayConfig rc;
   rc.realtime = realtime;

@@ -1,0 +1,116 @@
+#pragma once
+// An OSC receiver inside the test process, for tests that check what `jali` publishes down to
+// the argument values and time tags (liblo's oscdump prints neither the tag nor exact floats):
+// a UDP socket on a free loopback port, read on a thread of its own, decoded with our strict
+// decoder. Keeps every message with its bundle's time tag and the wall time it arrived.
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "net/osc_reader.h"
+#include "net/publisher.h"
+#include "net/udp_socket.h"
+
+namespace jali::test {
+
+struct ReceivedMessage {
+  std::string address;
+  std::string types;
+  std::vector<double> numbers;       // the numeric arguments, in order
+  std::vector<std::string> strings;  // the string arguments, in order
+  std::int64_t tag_unix_ns = 0;      // the enclosing bundle's time tag
+  std::int64_t arrival_unix_ns = 0;  // system clock when the datagram was read
+};
+
+class OscReceiver {
+ public:
+  OscReceiver()
+      : socket_(net::UdpSocket::bound(net::parse_endpoint("127.0.0.1:0"))),
+        port_(socket_.local_endpoint().port()),
+        thread_([this] { run(); }) {}
+  ~OscReceiver() {
+    stop_.store(true);
+    thread_.join();
+  }
+  OscReceiver(const OscReceiver&) = delete;
+  OscReceiver& operator=(const OscReceiver&) = delete;
+
+  std::uint16_t port() const { return port_; }
+  std::string endpoint() const { return "127.0.0.1:" + std::to_string(port_); }
+
+  std::vector<ReceivedMessage> messages() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return messages_;
+  }
+  std::vector<ReceivedMessage> messages(const std::string& address) const {
+    std::vector<ReceivedMessage> out;
+    for (auto& m : messages())
+      if (m.address == address) out.push_back(m);
+    return out;
+  }
+  std::uint64_t malformed() const { return malformed_.load(); }
+
+  // Waits until `count` messages to `address` have arrived (or the timeout passed).
+  bool wait_for(const std::string& address, std::size_t count,
+                std::chrono::milliseconds timeout = std::chrono::milliseconds(10000)) const {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (messages(address).size() < count) {
+      if (std::chrono::steady_clock::now() > end) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return true;
+  }
+
+ private:
+  struct Collector final : net::OscHandler {
+    std::vector<ReceivedMessage>* out = nullptr;
+    std::int64_t arrival = 0;
+    void on_message(const net::OscMessage& m, net::TimeTag tag) noexcept override {
+      ReceivedMessage r;
+      r.address = std::string(m.address());
+      r.types = std::string(m.types());
+      for (auto rd = m.reader(); !rd.done();) {
+        const net::OscArgument a = rd.next();
+        if (a.is_number()) r.numbers.push_back(a.as_double());
+        if (a.type == 's' || a.type == 'S') r.strings.emplace_back(a.s);
+      }
+      r.tag_unix_ns = tag.to_unix_ns();
+      r.arrival_unix_ns = arrival;
+      out->push_back(std::move(r));
+    }
+  };
+
+  void run() {
+    std::vector<std::byte> buf(65536);
+    while (!stop_.load()) {
+      const long n = socket_.receive(buf, 50);
+      if (n <= 0) continue;
+      const std::int64_t arrival = net::unix_now_ns();
+      std::vector<ReceivedMessage> got;
+      Collector c;
+      c.out = &got;
+      c.arrival = arrival;
+      if (net::decode_osc(std::span<const std::byte>(buf.data(), static_cast<std::size_t>(n)), c) !=
+          net::OscError::None) {
+        malformed_.fetch_add(1);
+        continue;
+      }
+      std::lock_guard<std::mutex> lock(mutex_);
+      messages_.insert(messages_.end(), got.begin(), got.end());
+    }
+  }
+
+  net::UdpSocket socket_;
+  std::uint16_t port_;
+  mutable std::mutex mutex_;
+  std::vector<ReceivedMessage> messages_;
+  std::atomic<std::uint64_t> malformed_{0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;  // last: starts once everything it reads is built
+};
+
+}  // namespace jali::test
