@@ -1,6 +1,7 @@
 // `jali render AUDIO --phonemes FILE`: the offline path. Reads the audio and the aligned
 // phonemes, runs the same VoicePipeline the streaming engine runs (fed the whole file), and
-// writes sparse animator-editable curves (JSON, Maya MEL) or per-frame values (CSV).
+// writes sparse animator-editable curves (JSON, Maya MEL) or per-frame values (CSV, TSV);
+// docs/render.md describes each format.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -81,7 +82,8 @@ int run_render(int argc, char** argv) {
   phonemes_opt->excludes(transcript_opt)->excludes(text_opt);
   transcript_opt->excludes(text_opt);
   app.add_option("--fps", options.fps, "frames per second of per-frame output")->check(CLI::Range(1.0, 1000.0));
-  app.add_option("--format", format, "output format")->check(CLI::IsMember({"json", "csv", "mel"}));
+  app.add_option("--format", format, "output format: json (curves), csv / tsv (per frame), mel (Maya)")
+      ->check(CLI::IsMember({"json", "csv", "tsv", "mel"}));
   app.add_option("-o,--output", out_path, "output file ('-' = stdout; default stdout unless --summary/--audit)");
   app.add_flag("--frames", with_frames, "json: include per-frame values");
   app.add_option("--ja", ja, "JA (jaw) override for the whole clip, 0..1")->check(CLI::Range(0.0, 1.0));
@@ -125,6 +127,8 @@ int run_render(int argc, char** argv) {
     std::string text;
     if (format == "csv") {
       text = jali::frames_to_csv(result.frames);
+    } else if (format == "tsv") {
+      text = jali::frames_to_tsv(result.frames);
     } else if (format == "mel") {
       mel.fps = options.fps;
       text = jali::channels_to_mel(result.channels, mel);

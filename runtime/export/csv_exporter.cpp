@@ -10,12 +10,15 @@ void append_number(std::string& out, double v, const char* format) {
   const int n = std::snprintf(buf, sizeof buf, format, v);
   out.append(buf, static_cast<std::size_t>(n));
 }
-}  // namespace
 
-std::string frames_to_csv(std::span<const Frame> frames) {
-  std::string out = "t,ja,li,jaw";
+std::string frames_to_table(std::span<const Frame> frames, char separator) {
+  std::string out;
+  for (const char* column : {"t", "ja", "li", "jaw"}) {
+    if (!out.empty()) out += separator;
+    out += column;
+  }
   for (auto name : kVisemeNames) {
-    out += ',';
+    out += separator;
     out += name;
   }
   out += '\n';
@@ -24,16 +27,22 @@ std::string frames_to_csv(std::span<const Frame> frames) {
     // Time with 6 decimals (µs); weights with 6 decimals: the equivalence tests compare at 1e-6.
     append_number(out, f.t.seconds, "%.6f");
     for (float v : {f.ja, f.li, f.jaw}) {
-      out += ',';
+      out += separator;
       append_number(out, v, "%.6f");
     }
     for (float w : f.visemes) {
-      out += ',';
+      out += separator;
       append_number(out, w, "%.6f");
     }
     out += '\n';
   }
   return out;
 }
+
+}  // namespace
+
+std::string frames_to_csv(std::span<const Frame> frames) { return frames_to_table(frames, ','); }
+
+std::string frames_to_tsv(std::span<const Frame> frames) { return frames_to_table(frames, '\t'); }
 
 }  // namespace jali

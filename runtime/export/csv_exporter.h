@@ -1,5 +1,6 @@
 #pragma once
-// Per-frame CSV: header `t,ja,li,jaw,<viseme names in table order>`, one row per frame.
+// Per-frame table: header `t,ja,li,jaw,<viseme names in table order>`, one row per frame.
+// CSV separates the columns with commas, TSV with tabs (same columns, same header).
 #include <span>
 #include <string>
 
@@ -8,5 +9,6 @@
 namespace jali {
 
 std::string frames_to_csv(std::span<const Frame> frames);
+std::string frames_to_tsv(std::span<const Frame> frames);
 
 }  // namespace jali
