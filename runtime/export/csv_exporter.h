@@ -1,6 +1,8 @@
 #pragma once
 // Per-frame table: header `t,ja,li,jaw,<viseme names in table order>`, one row per frame.
 // CSV separates the columns with commas, TSV with tabs (same columns, same header).
+// `jaw` (the jaw opening the frame's visemes and JA give) is a column of ours beyond DESIGN's
+// `t,ja,li,<visemes>`: docs/render.md says why.
 #include <span>
 #include <string>
 

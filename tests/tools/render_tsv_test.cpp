@@ -42,3 +42,13 @@ TEST_CASE("render --format tsv: the CSV's header and values, tab-separated", "[r
   CHECK_FALSE(fs::exists(bad.string() + ".partial"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("docs/render.md states the CSV header the code writes", "[render][formats][docs]") {
+  const std::string base = corpus("espeak_bilabial");
+  const auto csv = run_jali("render " + base + ".wav --phonemes " + base + ".TextGrid --format csv");
+  REQUIRE(csv.exit_code == 0);
+  const std::string header = csv.out.substr(0, csv.out.find('\n'));
+  const std::string doc = jali::test::slurp(std::string(JALI_TEST_DATA) + "/../../docs/render.md");
+  CHECK(doc.find("    " + header + "\n") != std::string::npos);
+  CHECK(doc.find("Why `jaw` is there") != std::string::npos);
+}
