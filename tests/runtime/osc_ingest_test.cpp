@@ -408,8 +408,10 @@ TEST_CASE("OSC ingest bound to 127.0.0.1 does not receive a packet sent to anoth
   // The same packet to the listening address arrives (the one above was not lost by chance).
   sock.send_to(w.packet(), net::parse_endpoint("127.0.0.1:" + std::to_string(run.port)));
   REQUIRE(net::test::eventually([&] { return stream_stats(run.e).controls_applied == 1; }));
-  CHECK(run.ingest.stats().controls == 1);
+  // The listener counts a control after handing it to the stream, so the worker may apply it
+  // first: read the ingest's count once the listener has stopped (its last count is then in).
   run.ingest.stop();
+  CHECK(run.ingest.stats().controls == 1);
   run.e.stop();
 }
 
@@ -494,7 +496,8 @@ TEST_CASE("OSC ingest listens on IPv6 loopback when told to", "[osc_ingest]") {
   net::UdpSocket sock = net::UdpSocket::for_sending(AF_INET6);
   sock.send_to(w.packet(), net::parse_endpoint("[::1]:" + std::to_string(run->port)));
   REQUIRE(net::test::eventually([&] { return stream_stats(run->e).muted; }));
-  CHECK(run->ingest.stats().controls == 1);
+  // Counted by the listener after the hand-over (the worker may have applied it already).
   run->ingest.stop();
+  CHECK(run->ingest.stats().controls == 1);
   run->e.stop();
 }
