@@ -214,6 +214,9 @@ TEST_CASE("oversized and malformed datagrams are dropped and counted", "[ingest]
   s.send_to(junk, to);
   s.send_to({}, to);
   REQUIRE(test::eventually([&] { return listener.counters().packets == 3; }));
+  // A datagram is counted in packets first, then as oversized or malformed: once the listener
+  // has stopped, the third one's second count is in too.
+  listener.stop();
   CHECK(listener.counters().oversized == 1);
   CHECK(listener.counters().malformed == 2);
   CHECK(rec.size() == 0);
