@@ -57,16 +57,21 @@ TEST_CASE("the stall probe wakes on its period and reports its scheduling", "[rt
   c.stall_threshold_seconds = 0.002;
   c.realtime_priority = 10;
   PlatformStallProbe probe(c);
+  const auto t0 = std::chrono::steady_clock::now();
   probe.start();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   probe.stop();
+  // The probes run from start() until stop() has joined them: 300 ms, plus however late this
+  // thread woke from its sleep (tens of ms on a loaded machine) and the join.
+  const double ran_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const unsigned cpus = std::max(1u, std::thread::hardware_concurrency());
-  std::printf("\nstall probe: %llu wake-ups on %u CPU(s), latest %.3f ms, %llu stall(s) > 2 ms; threads %s\n",
-              static_cast<unsigned long long>(probe.wakeups()), cpus, probe.max_late_ns() * 1e-6,
+  std::printf("\nstall probe: %llu wake-ups on %u CPU(s) in %.1f ms, latest %.3f ms, %llu stall(s) > 2 ms; threads %s\n",
+              static_cast<unsigned long long>(probe.wakeups()), cpus, ran_ms, probe.max_late_ns() * 1e-6,
               static_cast<unsigned long long>(probe.stall_count()), probe.scheduling().c_str());
-  // ~300 per CPU; a loaded machine may lose some to stalls, never gain.
+  // ~300 per CPU; a loaded machine may lose some to stalls, never gain: at most one a period
+  // (1 ms) of the time the probes ran, plus 10.
   CHECK(probe.wakeups() >= 50 * cpus);
-  CHECK(probe.wakeups() <= 310 * cpus);
+  CHECK(static_cast<double>(probe.wakeups()) <= (ran_ms + 10.0) * cpus);
   CHECK(probe.stall_count() >= probe.stalls().size());
   for (std::size_t i = 1; i < probe.stalls().size(); ++i)
     CHECK(probe.stalls()[i - 1].woke_ns <= probe.stalls()[i].woke_ns);
