@@ -7,6 +7,7 @@
 #include <sstream>
 #include <thread>
 
+#include "net/net_test_support.h"
 #include "tools/cli_support.h"
 
 namespace {
@@ -27,7 +28,9 @@ TEST_CASE("jali live --phonemes-from osc: oscsend phonemes shape the live frames
   }
   const auto dir = jali::test::temp_dir("live-osc-ingest");
   const std::string client = "jali-osc-live-" + std::to_string(::getpid());
-  const std::string port = "39694";
+  // A port free a moment ago, not a fixed one (one in the ephemeral range may be held by any
+  // socket bound to port 0, or by another run of the suites).
+  const std::string port = std::to_string(jali::net::test::free_port());
   const auto csv = dir / "live.csv", err = dir / "live.err", rc = dir / "live.rc";
   const std::string live = std::string(JALI_BINARY) + " live --device system --client-name " + client +
                            " --phonemes-from osc --listen 127.0.0.1:" + port + " --seconds 5 --cpu-latency 0 --csv '" +

@@ -13,12 +13,15 @@
 #include <sstream>
 #include <thread>
 
+#include "net/net_test_support.h"
 #include "runtime/audio_file.h"
 #include "runtime/speech/audio_playback.h"
 #include "runtime/speech/audio_playback_resampler.h"
 #include "tools/cli_support.h"
 
 using jali::test::run_jali;
+namespace nt = jali::net::test;
+using namespace std::chrono_literals;
 
 namespace {
 
@@ -70,11 +73,17 @@ TEST_CASE("jali live: recognized phonemes from speech played into JACK, frames o
   const auto dir = jali::test::temp_dir("live-recognizer");
   const std::string live_client = "jali-rec-live-" + std::to_string(::getpid());
   const std::string player_client = "jali-rec-player-" + std::to_string(::getpid());
-  const std::string port = "39691";
-  const auto dump_json = dir / "dump.json", csv = dir / "live.csv", err = dir / "live.err", rc = dir / "live.rc";
-  REQUIRE(std::system((std::string(JALI_BINARY) + " dump --port " + port + " --seconds 16 --quiet --json > '" +
-                       dump_json.string() + "' 2>/dev/null &").c_str()) == 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));  // the receiver binds first
+  // A port free a moment ago, not a fixed one: a port in the ephemeral range may be held by
+  // anybody (another run of the suites, any socket bound to port 0), and the dump then fails.
+  const std::string port = std::to_string(nt::free_port());
+  const auto csv = dir / "live.csv", err = dir / "live.err", rc = dir / "live.rc";
+  // The dump must outlive jali live (9 s plus its start-up): it reports after 16 s. Its output
+  // and errors go to a file (stderr included), so a dump that could not listen says why.
+  nt::Child dump({JALI_BINARY, "dump", "--port", port, "--seconds", "16", "--quiet", "--json"},
+                 (dir / "dump.out").string());
+  REQUIRE(dump.started());
+  // The receiver binds first: jali dump says where it listens once its socket is bound.
+  REQUIRE(nt::eventually([&] { return dump.output().find("listening on") != std::string::npos; }));
   const std::string live = std::string(JALI_BINARY) + " live --device system --client-name " + live_client +
                            " --seconds 9 --csv '" + csv.string() + "' --osc 127.0.0.1:" + port +
                            " --profile native";
@@ -127,9 +136,13 @@ TEST_CASE("jali live: recognized phonemes from speech played into JACK, frames o
   std::printf("jali live: %zu frames with a viseme above 0.25\n", moving);
   CHECK(moving >= 20);
 
-  for (int i = 0; i < 200 && jali::test::slurp(dump_json).empty(); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  const auto doc = nlohmann::json::parse(jali::test::slurp(dump_json));
+  // The dump's report comes when it exits, after its 16 s.
+  const int dump_exit = dump.wait(30000ms);
+  INFO(dump.output());
+  REQUIRE(dump_exit == 0);
+  const auto dump_lines = nt::lines_of(dump.output());
+  REQUIRE_FALSE(dump_lines.empty());
+  const auto doc = nlohmann::json::parse(dump_lines.back());
   std::printf("jali dump of jali live --osc: %s\n", doc.dump().c_str());
   std::smatch pub;
   REQUIRE(std::regex_search(log, pub, std::regex(R"(osc: (\d+) frames published)")));
