@@ -8,10 +8,11 @@ target_link_libraries(jali_catch_main PUBLIC Catch2::Catch2)
 
 set(JALI_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-# jali_test_suite(<exe> <folder> [LABELS threaded] LIBS lib...): each test is labelled with its
-# folder; the ThreadSanitizer pass of test.sh runs the suites marked threaded (runtime, net).
+# jali_test_suite(<exe> <folder> [LABELS threaded] [LOCK_TAGGED] LIBS lib...): each test is
+# labelled with its folder; the ThreadSanitizer pass of test.sh runs the suites marked threaded
+# (runtime, net).
 function(jali_test_suite name dir)
-  cmake_parse_arguments(S "" "" "LABELS;LIBS" ${ARGN})
+  cmake_parse_arguments(S "LOCK_TAGGED" "" "LABELS;LIBS" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(NOT srcs)
     return()
@@ -24,13 +25,19 @@ function(jali_test_suite name dir)
     JALI_BINARY="$<TARGET_FILE:jali>")
   add_dependencies(${name} jali)
   # Suites that start threads also use devices (the JACK server) and loopback ports: their
-  # tests run one at a time (RESOURCE_LOCK), in parallel with the other suites.
-  set(lock "")
+  # tests run one at a time (RESOURCE_LOCK), in parallel with the other suites. LOCK_TAGGED: of
+  # this suite, only the tests tagged [devices_and_ports] take the lock.
+  set(discover TEST_PREFIX "${dir}: " EXTRA_ARGS --warn NoAssertions)
+  set(lock RESOURCE_LOCK devices_and_ports)
   if("threaded" IN_LIST S_LABELS)
-    set(lock RESOURCE_LOCK devices_and_ports)
+    catch_discover_tests(${name} ${discover} PROPERTIES TIMEOUT 600 LABELS ${dir} ${lock})
+  elseif(S_LOCK_TAGGED)
+    # "~[.]": a test spec of its own would otherwise take in the hidden tests ([.sweep] ...).
+    catch_discover_tests(${name} ${discover} TEST_SPEC "[devices_and_ports]~[.]" PROPERTIES TIMEOUT 600 LABELS ${dir} ${lock})
+    catch_discover_tests(${name} ${discover} TEST_SPEC "~[devices_and_ports]~[.]" PROPERTIES TIMEOUT 600 LABELS ${dir})
+  else()
+    catch_discover_tests(${name} ${discover} PROPERTIES TIMEOUT 600 LABELS ${dir})
   endif()
-  catch_discover_tests(${name} TEST_PREFIX "${dir}: " PROPERTIES TIMEOUT 600 LABELS ${dir} ${lock}
-    EXTRA_ARGS --warn NoAssertions)
 endfunction()
 
 jali_test_suite(coarticulation_tests coarticulation LIBS jali_coarticulation)
@@ -41,7 +48,10 @@ jali_test_suite(net_tests net LABELS threaded LIBS jali_net)
 pkg_check_modules(JACK REQUIRED IMPORTED_TARGET jack)
 jali_test_suite(runtime_tests runtime LABELS threaded LIBS jali_runtime PkgConfig::JACK)
 jali_test_suite(speech_tests speech LABELS threaded LIBS jali_runtime)
-jali_test_suite(tools_tests tools LIBS jali_runtime nlohmann_json::nlohmann_json PkgConfig::SNDFILE)
+# The CLI tests: those that play into the JACK server, receive the CLI's frames on UDP ports or
+# run `jali bench` (SCHED_FIFO workers, a CPU held at SCHED_FIFO 99) are tagged
+# [devices_and_ports] and share the threaded suites' lock; the file-only ones run free.
+jali_test_suite(tools_tests tools LOCK_TAGGED LIBS jali_runtime nlohmann_json::nlohmann_json PkgConfig::SNDFILE)
 
 if(JALI_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -40,7 +40,8 @@ void check_percentiles(const json& j, const char* name, bool with_p90) {
 
 }  // namespace
 
-TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema and sane numbers") {
+TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema and sane numbers",
+          "[devices_and_ports]") {
   const auto r = jali::test::run_jali("bench --seconds 2 --json");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
@@ -121,7 +122,7 @@ TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema
   CHECK(w["deferred_services"] == 0);
 }
 
-TEST_CASE("bench: the table, --max with two streams, and --compare against a saved run") {
+TEST_CASE("bench: the table, --max with two streams, and --compare against a saved run", "[devices_and_ports]") {
   const auto dir = jali::test::temp_dir("bench-compare");
   const auto base = jali::test::run_jali("bench --seconds 1 --max --streams 2 --json");
   INFO(base.err);
@@ -180,7 +181,7 @@ TEST_CASE("bench: bad input is refused with a message") {
   CHECK(r.err.find("--cpu-latency") != std::string::npos);
 }
 
-TEST_CASE("bench: --cpu-latency -1 runs without a CPU latency request and says so") {
+TEST_CASE("bench: --cpu-latency -1 runs without a CPU latency request and says so", "[devices_and_ports]") {
   const auto r = jali::test::run_jali("bench --seconds 1 --cpu-latency -1 --json");
   REQUIRE(r.exit_code == 0);
   const json j = json::parse(r.out);
@@ -236,7 +237,8 @@ TEST_CASE("bench: --compare ratios and verdicts") {
   CHECK_THROWS_AS(jali::bench::format_compare(cur, json::array()), jali::InputError);
 }
 
-TEST_CASE("bench: --find-capacity with --capacity-trials runs every trial of a count and reports the search") {
+TEST_CASE("bench: --find-capacity with --capacity-trials runs every trial of a count and reports the search",
+          "[devices_and_ports]") {
   // One or two streams: a count passes only if both of its trials pass. On a loaded machine a
   // trial may still fail (then the search reports what passed, or exits 1 if nothing did); what
   // must hold is the shape of the search and of the answer.
@@ -268,7 +270,7 @@ TEST_CASE("bench: --capacity-trials must be at least 1") {
   CHECK(r.err.find("capacity-trials") != std::string::npos);
 }
 
-TEST_CASE("bench: GLIBC_TUNABLES=glibc.malloc.hugetlb=0 keeps the heap in 4 kB pages") {
+TEST_CASE("bench: GLIBC_TUNABLES=glibc.malloc.hugetlb=0 keeps the heap in 4 kB pages", "[devices_and_ports]") {
   const jali::test::ScopedEnv off("GLIBC_TUNABLES", "glibc.malloc.hugetlb=0");
   const auto r = jali::test::run_jali("bench --seconds 1 --json");
   INFO(r.err);
@@ -276,7 +278,7 @@ TEST_CASE("bench: GLIBC_TUNABLES=glibc.malloc.hugetlb=0 keeps the heap in 4 kB p
   CHECK(json::parse(r.out)["huge_page_heap"] == false);
 }
 
-TEST_CASE("bench: --hold-cpu holds the first CPU on schedule, pins the workers and says so") {
+TEST_CASE("bench: --hold-cpu holds the first CPU on schedule, pins the workers and says so", "[devices_and_ports]") {
   // 2 s at one hold every 100 ms: ~19 holds (the first comes 100 ms in). No timing verdicts
   // here; what it does to misses is measured in docs/bench.md.
   const auto r = jali::test::run_jali("bench --streams 4 --workers 2 --seconds 2 --hold-cpu 3 --hold-every 100 --json");

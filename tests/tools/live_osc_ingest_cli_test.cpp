@@ -20,7 +20,7 @@ bool has_ports(const std::string& client) {
 
 }  // namespace
 
-TEST_CASE("jali live --phonemes-from osc: oscsend phonemes shape the live frames", "[live][osc]") {
+TEST_CASE("jali live --phonemes-from osc: oscsend phonemes shape the live frames", "[live][osc][devices_and_ports]") {
   if (!jack_running()) {
     WARN("SKIPPED: no JACK server running (source tools/scripts/jack-dummy.sh; start_jack_dummy)");
     SUCCEED("skipped: no JACK server");

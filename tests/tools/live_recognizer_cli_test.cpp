@@ -64,7 +64,8 @@ std::size_t moving_frames(const std::string& csv) {
 
 }  // namespace
 
-TEST_CASE("jali live: recognized phonemes from speech played into JACK, frames out over --osc", "[live][recognizer][jack]") {
+TEST_CASE("jali live: recognized phonemes from speech played into JACK, frames out over --osc",
+          "[live][recognizer][jack][devices_and_ports]") {
   if (!jack_running()) {
     WARN("SKIPPED: no JACK server running (source tools/scripts/jack-dummy.sh; start_jack_dummy)");
     SUCCEED("skipped: no JACK server");
@@ -153,7 +154,8 @@ TEST_CASE("jali live: recognized phonemes from speech played into JACK, frames o
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("jali live with the default (recognizer) source and no such device: one clear line", "[live][recognizer]") {
+TEST_CASE("jali live with the default (recognizer) source and no such device: one clear line",
+          "[live][recognizer][devices_and_ports]") {
   const auto r = run_jali("live --device no-such-microphone-xyz");
   CHECK(r.exit_code == 2);
   CHECK(r.err.rfind("jali live: error:", 0) == 0);

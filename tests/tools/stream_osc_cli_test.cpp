@@ -36,7 +36,7 @@ bool oscdump_printed_marker(nt::Child& dump, std::uint16_t port, const std::stri
 
 }  // namespace
 
-TEST_CASE("jali stream --realtime --osc to jali dump: every frame arrives, none lost", "[stream][osc]") {
+TEST_CASE("jali stream --realtime --osc to jali dump: every frame arrives, none lost", "[stream][osc][devices_and_ports]") {
   const auto dir = jali::test::temp_dir("stream-osc");
   // A port free a moment ago, not a fixed one: one in the ephemeral range may be anybody's
   // (another run of the suites, a socket bound to port 0), and then the dump could not bind.
@@ -71,7 +71,7 @@ TEST_CASE("jali stream --realtime --osc to jali dump: every frame arrives, none 
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("jali stream --osc --profile vmc to liblo's oscdump: one Apply per frame", "[stream][osc]") {
+TEST_CASE("jali stream --osc --profile vmc to liblo's oscdump: one Apply per frame", "[stream][osc][devices_and_ports]") {
   const auto dir = jali::test::temp_dir("stream-vmc");
   const std::uint16_t port = nt::free_port();  // not a fixed port (see the test above)
   // Line-buffered (-L): what it received is in the file as soon as it is printed. It runs until

@@ -127,7 +127,7 @@ double parse_number(const std::string& s) { return std::stod(s); }
 }  // namespace
 
 TEST_CASE("jali stream --profile native to oscdump: frames, visemes, sequence and announcements match the CSV",
-          "[stream][osc][oscdump]") {
+          "[stream][osc][oscdump][devices_and_ports]") {
   const Capture c = stream_to_oscdump("native");
   const auto& rows = c.csv.rows;
   REQUIRE(rows.size() == 111);  // ceil(1.849 s × 60 fps)
@@ -184,7 +184,7 @@ TEST_CASE("jali stream --profile native to oscdump: frames, visemes, sequence an
 }
 
 TEST_CASE("jali stream --profile vmc1|arkit|oculus|arkit-osc|oculus-osc to oscdump: channels = CSV through the map",
-          "[stream][osc][oscdump]") {
+          "[stream][osc][oscdump][devices_and_ports]") {
   for (const std::string profile : {"vmc1", "arkit", "oculus", "arkit-osc", "oculus-osc"}) {
     INFO("profile " << profile);
     const jali::net::ProfileSpec* spec = jali::net::find_profile(profile);
