@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "coarticulation/notation.h"
+#include "coarticulation/stated_stress.h"
 #include "net/osc_reader.h"
 
 namespace jali::net {
@@ -62,21 +63,30 @@ class Decoder final : public OscHandler {
     PhonemeEvent& e = p.event;
     e.start = MediaTime{start};
     e.end = MediaTime{end};
-    std::int64_t stress = -1;
+    const LabelNotation notation = apple ? LabelNotation::Apple : LabelNotation::Arpabet;
+    PhonemeSpelling spelling;
     if (apple) {
       const auto ph = from_apple(label);
       if (!ph) return bad_value();
-      e.phoneme = *ph;
+      spelling.items[0] = {*ph, Stress::None};
+      spelling.count = 1;
     } else {
       const auto sp = from_arpabet(label);
       // A label that spells two phonemes cannot be one event with one start and end.
       if (!sp || sp->count != 1) return bad_value();
-      e.phoneme = sp->items[0].phoneme;
-      e.stress = sp->items[0].stress;
+      spelling = *sp;
     }
-    if (!r.done()) stress = r.next().as_int();
+    const std::int64_t stress = r.done() ? -1 : r.next().as_int();
     if (stress < -1 || stress > 2) return bad_value();
-    if (stress >= 0) e.stress = static_cast<Stress>(stress);
+    // A stated stress follows the rule JSON lines follow (coarticulation/stated_stress.h): AH
+    // with 1 is the strut UX; a contradiction of the label's digit or stress on a consonant
+    // is refused.
+    if (stress >= 0 &&
+        apply_stated_stress(notation, label, static_cast<Stress>(stress), spelling) != StatedStress::Applied)
+      return bad_value();
+    if (spelling.count != 1) return bad_value();
+    e.phoneme = spelling.items[0].phoneme;
+    e.stress = spelling.items[0].stress;
     if (!r.done()) {
       const std::int64_t word = r.next().as_int();
       if (word < -1 || word >= static_cast<std::int64_t>(PhonemeEvent::kNoWord)) return bad_value();

@@ -9,7 +9,9 @@
 //   /jali/control/latency  ,if  stream, look-ahead in ms, 0..2000
 //   /jali/control/mute     ,ii  (or ,iT / ,iF) stream, 1 mute / 0 unmute
 // Times may be f or d; integers i or h. Word flags: 1 first phoneme of its word, 2 last,
-// 4 the word is a de-stressed function word.
+// 4 the word is a de-stressed function word. A stress 0..2 follows the rule JSON lines follow
+// (coarticulation/stated_stress.h): "AH" with 1 is UX, a stress that contradicts the label's
+// digit or is not 0 on a consonant or pause makes the message a bad value.
 //
 // decode_ingest() is pure (no I/O, no clock): bytes in, events out to a sink, counters moved.
 // It may allocate on its very first call (notation tables are parsed once on first use) and

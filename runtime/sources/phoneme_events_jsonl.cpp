@@ -7,6 +7,7 @@
 #include "coarticulation/function_words.h"
 #include "coarticulation/notation.h"
 #include "coarticulation/phoneme_classes.h"
+#include "coarticulation/stated_stress.h"
 #include "runtime/input_error.h"
 #include "runtime/sources/phoneme_timeline.h"
 #include "runtime/sources/text_decoding.h"
@@ -46,20 +47,6 @@ const json* field(const json& j, const char* name) {
   return it == j.end() ? nullptr : &*it;
 }
 
-enum class Notation { Arpabet, Ipa, Espeak, Apple };
-
-// Whether the label itself marks stress, so that a "stress" field can be checked against it.
-bool label_marks_stress(Notation n, std::string_view label) {
-  if (label.empty()) return false;
-  switch (n) {
-    case Notation::Arpabet: return label.back() >= '0' && label.back() <= '9';
-    case Notation::Ipa: return label.rfind("\u02C8", 0) == 0 || label.rfind("\u02CC", 0) == 0;
-    case Notation::Espeak: return label.front() == '\'' || label.front() == ',';
-    case Notation::Apple: return label.front() >= '0' && label.front() <= '9';
-  }
-  return false;
-}
-
 // Apple notation (paper Table 4) writes stress as a leading digit: "1UX" in Appendix A.1.
 std::optional<PhonemeSpelling> from_apple_label(std::string_view label) {
   Stress stress = Stress::None;
@@ -75,25 +62,25 @@ std::optional<PhonemeSpelling> from_apple_label(std::string_view label) {
   return s;
 }
 
-const char* example_of(Notation n) {
+const char* example_of(LabelNotation n) {
   switch (n) {
-    case Notation::Arpabet: return "an ARPAbet phone such as \"AH1\" or \"HH\"";
-    case Notation::Ipa: return "an IPA phone such as \"ə\" or \"tʃ\"";
-    case Notation::Espeak: return "an espeak-ng mnemonic such as \"aI\" or \"tS\"";
-    case Notation::Apple: return "a Table 4 symbol such as \"1UX\" or \"m\"";
+    case LabelNotation::Arpabet: return "an ARPAbet phone such as \"AH1\" or \"HH\"";
+    case LabelNotation::Ipa: return "an IPA phone such as \"ə\" or \"tʃ\"";
+    case LabelNotation::Espeak: return "an espeak-ng mnemonic such as \"aI\" or \"tS\"";
+    case LabelNotation::Apple: return "a Table 4 symbol such as \"1UX\" or \"m\"";
   }
   return "";
 }
 
 // Reads the line's object into `out`; returns "" or the error.
 std::string read_event(const json& j, PhonemeEventLine& out) {
-  Notation notation = Notation::Arpabet;
+  LabelNotation notation = LabelNotation::Arpabet;
   if (const json* n = field(j, "notation")) {
     const std::string v = n->is_string() ? n->get<std::string>() : std::string();
-    if (v == "arpabet") notation = Notation::Arpabet;
-    else if (v == "ipa") notation = Notation::Ipa;
-    else if (v == "espeak") notation = Notation::Espeak;
-    else if (v == "apple") notation = Notation::Apple;
+    if (v == "arpabet") notation = LabelNotation::Arpabet;
+    else if (v == "ipa") notation = LabelNotation::Ipa;
+    else if (v == "espeak") notation = LabelNotation::Espeak;
+    else if (v == "apple") notation = LabelNotation::Apple;
     else return expected_field("notation", "\"arpabet\", \"ipa\", \"espeak\" or \"apple\"", *n);
   }
 
@@ -125,10 +112,10 @@ std::string read_event(const json& j, PhonemeEventLine& out) {
   } else {
     std::optional<PhonemeSpelling> s;
     switch (notation) {
-      case Notation::Arpabet: s = from_arpabet(label); break;
-      case Notation::Ipa: s = from_ipa(label); break;
-      case Notation::Espeak: s = from_espeak(label); break;
-      case Notation::Apple: s = from_apple_label(label); break;
+      case LabelNotation::Arpabet: s = from_arpabet(label); break;
+      case LabelNotation::Ipa: s = from_ipa(label); break;
+      case LabelNotation::Espeak: s = from_espeak(label); break;
+      case LabelNotation::Apple: s = from_apple_label(label); break;
     }
     if (!s)
       return "unknown phoneme \"" + std::string(label) + "\": expected " + example_of(notation) +
@@ -142,32 +129,18 @@ std::string read_event(const json& j, PhonemeEventLine& out) {
     if (!st->is_number_integer() || st->get<long long>() < 0 || st->get<long long>() > 2)
       return expected_field("stress", "0, 1 or 2", *st);
     const auto stress = static_cast<Stress>(st->get<int>());
-    int vowel = -1;
-    for (int i = 0; i < spelling.count; ++i)
-      if (is(spelling.items[static_cast<std::size_t>(i)].phoneme, kVowel)) {
-        vowel = i;
-        break;
-      }
-    if (vowel < 0) {
-      if (stress != Stress::None)
+    // The rule every input shares (coarticulation/stated_stress.h).
+    switch (apply_stated_stress(notation, label, stress, spelling)) {
+      case StatedStress::Applied: break;
+      case StatedStress::NotAVowel:
         return "field \"stress\": expected 0 for \"" + std::string(label) +
                "\" (only vowels carry stress), found " + std::to_string(st->get<int>());
-    } else if (notation == Notation::Arpabet && !label_marks_stress(notation, label)) {
-      // ARPAbet's digit can change the phoneme (AH0 is the schwa AX, AH1 the strut UX):
-      // spell the label with the digit rather than only moving the stress.
-      const std::optional<PhonemeSpelling> with_digit =
-          from_arpabet(std::string(label) + static_cast<char>('0' + static_cast<int>(stress)));
-      if (!with_digit)
+      case StatedStress::NoSuchPhoneme:
         return "unknown phoneme \"" + std::string(label) + std::to_string(static_cast<int>(stress)) +
                "\" (label with its \"stress\"): expected " + example_of(notation);
-      spelling = *with_digit;
-    } else {
-      StressedPhoneme& v = spelling.items[static_cast<std::size_t>(vowel)];
-      if (label_marks_stress(notation, label) && v.stress != stress)
-        return "field \"stress\": expected " + std::to_string(static_cast<int>(v.stress)) +
-               " as the label \"" + std::string(label) + "\" says, found " +
-               std::to_string(st->get<int>());
-      v.stress = stress;
+      case StatedStress::ContradictsLabel:
+        return "field \"stress\": expected " + std::to_string(static_cast<int>(spelled_stress(spelling))) +
+               " as the label \"" + std::string(label) + "\" says, found " + std::to_string(st->get<int>());
     }
   }
 
