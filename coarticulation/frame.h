@@ -18,6 +18,9 @@ struct Frame {
   // Wall-clock instants (steady_clock nanoseconds; 0 = not measured, e.g. offline render).
   std::int64_t audio_arrival_ns = 0;  // when the audio up to t + look-ahead had arrived
   std::int64_t emit_ns = 0;           // when the engine produced the frame
+  // When the sound at t was captured (live) or replayed (file), on the stream's clock: the
+  // presentation time OSC bundles carry (docs/protocol.md, "Time tags").
+  std::int64_t present_ns = 0;
 };
 
 }  // namespace jali

@@ -331,6 +331,10 @@ void Worker::emit(EngineStream& s) noexcept {
       f.stream = s.input.id();
       f.audio_arrival_ns = s.arrival_ns;
       f.emit_ns = now;
+      // The wall time of t_k itself (the stream clock's least-delayed mapping), not of the
+      // block that released it: the frame describes that instant, and the tags stay evenly
+      // spaced however the blocks arrive.
+      f.present_ns = s.clock.has_wall_mapping() ? s.clock.wall_ns(f.t) : 0;
       const std::int64_t latency = std::max<std::int64_t>(now - s.arrival_ns, 0);
       s.counters.latency.record(latency);
       max_latency = std::max(max_latency, latency);

@@ -1,7 +1,9 @@
 #pragma once
 // A frame sink that publishes over UDP/OSC through net::Publisher (one bundle per frame, every
 // configured destination and profile). The sink thread only queues frames for the publisher's
-// own thread, so a slow network never reaches the engine. Time tag: the frame's emit time.
+// own thread, so a slow network never reaches the engine. Time tag: the frame's presentation
+// time, Frame::present_ns (the wall time of t_k on its stream's clock); its emit time for a
+// frame without one (no audio ever arrived).
 #include <span>
 
 #include "net/publisher.h"
@@ -15,7 +17,7 @@ class OscPublisherSink : public FrameSink {
   explicit OscPublisherSink(net::PublisherConfig config) : publisher_(std::move(config)) {}
 
   void write(std::span<const Frame> frames) override {
-    for (const Frame& f : frames) publisher_.submit(f);  // a full queue drops and counts
+    for (const Frame& f : frames) publisher_.submit(f, f.present_ns);  // a full queue drops and counts
   }
   void close() override { publisher_.stop(); }
 
