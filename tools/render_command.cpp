@@ -58,10 +58,13 @@ void print_summary(std::FILE* out, const jali::RenderResult& r, const std::strin
 }
 
 void print_audit(std::FILE* out, const jali::AuditSummary& a) {
-  std::fprintf(out, "audit      constraint                         held / checked   share\n");
-  for (const auto& row : a.rows)
-    std::fprintf(out, "audit      %-34s %5zu / %-7zu %6.1f %%\n", row.name.c_str(), row.held,
-                 row.checked, row.checked ? 100.0 * row.held / row.checked : 100.0);
+  std::fprintf(out, "audit      %-40s  held / checked   share\n", "constraint");
+  for (const auto& row : a.rows) {
+    // A constraint with nothing to check in this speech (no f or v, say) has no share.
+    char share[16] = "    n/a";
+    if (row.checked) std::snprintf(share, sizeof share, "%6.1f %%", 100.0 * row.held / row.checked);
+    std::fprintf(out, "audit      %-40s %5zu / %-7zu %s\n", row.name.c_str(), row.held, row.checked, share);
+  }
   for (const auto& miss : a.misses) std::fprintf(out, "audit      miss: %s\n", miss.c_str());
 }
 
