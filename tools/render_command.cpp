@@ -52,9 +52,6 @@ void print_summary(std::FILE* out, const jali::RenderResult& r, const std::strin
   if (r.counters.phonemes_rejected)
     std::fprintf(out, "warning    %llu phoneme events rejected by the solver\n",
                  static_cast<unsigned long long>(r.counters.phonemes_rejected));
-  if (r.counters.nonfinite_samples)
-    std::fprintf(out, "warning    %llu NaN/Inf audio samples analysed as silence\n",
-                 static_cast<unsigned long long>(r.counters.nonfinite_samples));
 }
 
 void print_audit(std::FILE* out, const jali::AuditSummary& a) {
@@ -121,6 +118,10 @@ int run_render(int argc, char** argv) {
   options.stats = stats == "running" ? jali::StatsMode::Running : jali::StatsMode::Global;
   options.audit = audit;
   const jali::RenderResult result = jali::render_aligned_speech(clip, speech, options);
+  // Broken audio is worth a warning whatever was asked for (the frames there are silence).
+  if (result.counters.nonfinite_samples > 0)
+    std::fprintf(stderr, "jali render: warning: %s: %llu NaN/Inf audio samples analysed as silence\n",
+                 audio_path.c_str(), static_cast<unsigned long long>(result.counters.nonfinite_samples));
   if (result.counters.pulses_dropped > 0)
     std::fprintf(stderr, "jali render: warning: %llu motion-curve pulses did not fit the frame sampler; frames near them are wrong\n",
                  static_cast<unsigned long long>(result.counters.pulses_dropped));

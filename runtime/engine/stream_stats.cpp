@@ -66,6 +66,9 @@ std::string format_stats_line(const StreamStats& s) {
                   s.controls_applied, s.controls_rejected, s.controls_dropped);
     line += buf;
   }
+  // NaN/Inf in the audio (a broken source or file) is analysed as silence: say so, it is never
+  // expected from a sound card.
+  if (s.nonfinite_samples > 0) line += "; " + std::to_string(s.nonfinite_samples) + " NaN/Inf samples analysed as silence";
   // Never expected (phonemes reach the pipeline as their audio does); frames near them are wrong.
   if (s.pulses_dropped > 0) line += "; " + std::to_string(s.pulses_dropped) + " curve pulses dropped (sampler full)";
   if (s.muted) line += "; muted";

@@ -31,7 +31,7 @@ struct StreamStats {
   std::uint64_t phonemes_accepted = 0; // by the pipeline
   std::uint64_t phonemes_rejected = 0; // by the pipeline (out of order, overlapping, invalid)
   std::uint64_t phonemes_late = 0;     // arrived after frames they would have shaped were out
-  std::uint64_t nonfinite_samples = 0;
+  std::uint64_t nonfinite_samples = 0; // NaN/Inf audio samples, analysed as silence
   std::uint64_t pulses_dropped = 0;    // motion-curve pulses the frame sampler had no room for
   std::uint64_t controls_queued = 0;   // live controls accepted by the control queue
   std::uint64_t controls_dropped = 0;  // control queue full
@@ -54,7 +54,8 @@ struct EngineStats {
 // "stream 0: 180 frames, 0 deadline misses (D 2.0 ms), latency mean 0.05 ms p99 0.12 ms max
 // 0.31 ms; dropped: audio 0 blocks, phonemes 0, frames 0; gaps 0 (0 samples); phonemes 41
 // accepted, 0 rejected, 0 late", then "; controls 5 applied, 0 rejected, 0 dropped" if any live
-// control arrived and "; muted" while muted.
+// control arrived, "; 12 NaN/Inf samples analysed as silence" if the audio had any, and
+// "; muted" while muted.
 std::string format_stats_line(const StreamStats& s);
 
 }  // namespace jali::engine
