@@ -179,7 +179,7 @@ TEST_CASE("render --transcript / --text: espeak-ng phonemes aligned by pocketsph
   INFO(r.err << r.out);
   REQUIRE(r.exit_code == 0);
   CHECK(r.out.find("7 words") != std::string::npos);  // "Bob bought my mom a pumpkin pie."
-  CHECK(r.out.find("constraint 1: bilabials close the lips    10 / 10") != std::string::npos);
+  CHECK(r.out.find("constraint 1: bilabials close the lips      10 / 10") != std::string::npos);
 
   const auto t = run_jali("render " + base + ".wav --text 'Bob bought my mom a pumpkin pie.' --format csv");
   REQUIRE(t.exit_code == 0);
