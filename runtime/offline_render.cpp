@@ -81,8 +81,10 @@ RenderResult render_aligned_speech(const AudioClip& clip, const AlignedSpeech& s
     // so running-statistics keys here equal the streamed ones.
     FeatureConfig feature_config;
     feature_config.sample_rate = clip.sample_rate;
+    AnalysisSummary analysis;
     const std::vector<FeatureFrame> features =
-        analyse_clip(clip.samples, feature_config, /*whole_clip_peak=*/false);
+        analyse_clip(clip.samples, feature_config, /*whole_clip_peak=*/false, &analysis);
+    r.hf_band_hz = std::array<double, 2>{analysis.hf_low_hz, analysis.hf_high_hz};
     keys = estimate_jali_keys(speech.phonemes, features, options.stats, config.estimator);
     config.fixed_keys = keys;
     r.jali_source = options.stats == StatsMode::Global ? "audio-driven (global statistics)"

@@ -2,6 +2,7 @@
 // The offline render: a whole audio clip and its aligned phonemes through one VoicePipeline
 // (the very code the streaming engine runs), plus what only an offline caller wants: the list
 // of articulations, the sparse key curves per viseme and for JA/LI, and the constraint audit.
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,10 @@ struct RenderResult {
   std::size_t ja_key_count = 0;
   std::size_t li_key_count = 0;
   std::string jali_source;  // "audio (global statistics)", "override", ...
+  // The high-frequency band [low, high] Hz whose intensity the JA/LI analysis measured
+  // (DESIGN §5.6: 8-20 kHz, or the highest band the sample rate allows); nullopt when JA/LI
+  // did not come from the audio (--constant-jali).
+  std::optional<std::array<double, 2>> hf_band_hz;
   double mean_ja = 0.0;
   double mean_li = 0.0;
   std::vector<Frame> frames;

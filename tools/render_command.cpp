@@ -33,6 +33,16 @@ void print_summary(std::FILE* out, const jali::RenderResult& r, const std::strin
   std::fprintf(out, " = %.1f keys per second of speech\n", r.keys_per_speech_second());
   std::fprintf(out, "jali       JA/LI %s; %zu JA keys, %zu LI keys; mean JA %.3f, mean LI %.3f\n",
                r.jali_source.c_str(), r.ja_key_count, r.li_key_count, r.mean_ja, r.mean_li);
+  if (r.hf_band_hz) {
+    const auto [low, high] = *r.hf_band_hz;
+    // DESIGN §5.6: 8-20 kHz, or the highest band the sample rate allows, stated in the output.
+    const bool full = low == 8000.0 && high == 20000.0;
+    std::fprintf(out, "hf band    %.1f - %.1f Hz (high-frequency intensity for LI; %s)\n", low, high,
+                 full ? "8-20 kHz" : ("8-20 kHz does not fit " + std::to_string(clip.sample_rate) +
+                                      " Hz audio: the highest band it allows").c_str());
+  } else {
+    std::fprintf(out, "hf band    none (JA/LI not measured from the audio)\n");
+  }
   std::fprintf(out, "frames     %zu at %.6g fps\n", r.frames.size(), r.fps);
   // The visemes that carry most of the performance, by peak weight.
   std::multimap<float, int, std::greater<>> peaks;

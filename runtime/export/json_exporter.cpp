@@ -57,6 +57,7 @@ std::string render_to_json(const RenderResult& r, bool with_frames) {
                     {"viseme_keys", r.viseme_key_count},
                     {"keys_per_speech_second", r.keys_per_speech_second()},
                     {"jali_source", r.jali_source},
+                    {"hf_band_hz", r.hf_band_hz ? json(*r.hf_band_hz) : json(nullptr)},
                     {"frames", r.frames.size()}};
   return doc.dump(1) + "\n";
 }

@@ -5,7 +5,8 @@
 //   curves         {<viseme>|ja|li: [[t, value, slope_in, slope_out], ...]}: the sparse keys
 //                  (cubic Hermite between keys; slopes in value per second, 0 = flat)
 //   frames         with_frames: {t: [...], ja: [...], li: [...], jaw: [...], visemes: [[...], ...]}
-//   summary        counts (keys per second of speech, ...)
+//   summary        counts (keys per second of speech, ...), hf_band_hz [low, high] (the band of
+//                  the high-frequency intensity JA/LI used; null when not from the audio)
 #include <string>
 
 namespace jali {
