@@ -261,9 +261,13 @@ int run_live(int argc, char** argv) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   auto next_stats = t0 + std::chrono::duration<double>(stats_interval);
+  bool interrupted = false;
   for (;;) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (g_interrupted.load()) break;
+    if (g_interrupted.load()) {
+      interrupted = true;
+      break;
+    }
     if (seconds > 0.0 && std::chrono::steady_clock::now() - t0 >= std::chrono::duration<double>(seconds)) break;
     if (ingest && ingest->eof()) break;
     if (g_stats_requested.exchange(false) ||
@@ -313,7 +317,10 @@ int run_live(int argc, char** argv) {
   }
   osc_and_meter.print_exit_stats("jali live");
   for (const auto& e : engine.sink_errors()) std::fprintf(stderr, "jali live: error: %s\n", e.c_str());
-  return engine.sink_errors().empty() ? 0 : 2;
+  if (!engine.sink_errors().empty()) return 2;
+  // Ctrl-C / SIGTERM: the outputs are complete, but the run was cut short (128 + SIGINT, as
+  // shells report it; jali stream does the same).
+  return interrupted ? 130 : 0;
 }
 
 const jali::cli::CommandRegistration kRegistration{
