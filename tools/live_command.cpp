@@ -127,7 +127,9 @@ class LineIngest {
 };
 
 int run_live(int argc, char** argv) {
-  CLI::App app{"Lip sync from a capture device, phonemes recognized from it (or JSON lines on stdin)", "jali live"};
+  CLI::App app{"Lip sync from a capture device; phonemes recognized from its audio, or as JSON lines on stdin, "
+               "OSC messages, or none",
+               "jali live"};
   std::string backend_name = "portaudio", device, phonemes_from = "recognizer", csv_path, jsonl_path,
               client_name = "jali", listen = "127.0.0.1:39571";
   std::optional<double> latency_option;
@@ -324,6 +326,6 @@ int run_live(int argc, char** argv) {
 }
 
 const jali::cli::CommandRegistration kRegistration{
-    "live", "lip sync from a capture device, phonemes recognized from it or as JSON lines on stdin", run_live};
+    "live", "lip sync from a capture device; phonemes recognized from it, from stdin, over OSC, or none", run_live};
 
 }  // namespace
