@@ -61,7 +61,7 @@ int analyze_main(int argc, char** argv) {
   double step = 0.01;
   bool single_pass = false;
   app.add_option("AUDIO", audio_path, "speech audio (WAV, FLAC, ... anything libsndfile reads)")->required();
-  app.add_option("--step", step, "frame step in seconds (0.001 .. 0.05)");
+  app.add_option("--step", step, "frame step in seconds (0.001 .. 0.05)")->check(CLI::Range(0.001, 0.05));
   app.add_option("--format", format, "tsv or json")->check(CLI::IsMember({"tsv", "json"}));
   app.add_option("-o,--output", out_path, "output file (default: standard output)");
   app.add_flag("--single-pass", single_pass,
