@@ -106,7 +106,7 @@ TEST_CASE("audio gaps advance media time, are counted, and never shift later pho
   CHECK(max_abs_diff(gapped, reference) <= 1e-6);  // phonemes kept their place
 }
 
-TEST_CASE("bursts of late, out-of-order and duplicate phonemes are counted; output stays valid",
+TEST_CASE("bursts of late, out-of-order and duplicate phonemes are counted, and the output stays valid",
           "[engine][fault]") {
   const Utterance u = load_utterance("flite_slt_fricative");
   const int rate = u.clip.sample_rate;
@@ -160,7 +160,7 @@ TEST_CASE("bursts of late, out-of-order and duplicate phonemes are counted; outp
               sink.check(0).max_step);
 }
 
-TEST_CASE("a stalled sink loses its own frames (counted); other sinks and the deadline are unaffected",
+TEST_CASE("a stalled sink loses its own frames (counted), other sinks and the deadline are unaffected",
           "[engine][fault]") {
   const Utterance u = load_utterance("festival_kal_bilabial");
   engine::EngineConfig ec;
@@ -202,7 +202,7 @@ TEST_CASE("a stalled sink loses its own frames (counted); other sinks and the de
   CHECK(stalled.inner.total_frames() + total.frames_dropped == total.frames);
 }
 
-TEST_CASE("overflowing queues drop and count; the stream goes on", "[engine][fault]") {
+TEST_CASE("overflowing queues drop and count, and the stream goes on", "[engine][fault]") {
   const Utterance u = load_utterance("espeak_bilabial");
   // Sinks first: the engine's destructor drains into them.
   sinks::MemorySink sink;

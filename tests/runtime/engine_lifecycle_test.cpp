@@ -77,7 +77,7 @@ TEST_CASE("stop() finishes streams whose input never ended, emitting what they h
   CHECK(sink.check(0).invalid_values == 0);
 }
 
-TEST_CASE("every frame carries arrival and emit times; a tiny deadline is missed and counted",
+TEST_CASE("every frame carries arrival and emit times, and a tiny deadline is missed and counted",
           "[engine][deadline]") {
   const Utterance u = load_utterance("espeak_bilabial");
   RunOptions o;

@@ -125,7 +125,7 @@ TEST_CASE("sink runner delivers every frame of every producer in order, then clo
   }
 }
 
-TEST_CASE("a stalled sink fills its bounded queue; the producer drops and counts, nothing blocks",
+TEST_CASE("a stalled sink fills its bounded queue: the producer drops and counts, nothing blocks",
           "[engine][sinks][fault]") {
   StallingSink sink;
   SinkRunner runner(sink, 1, 100);

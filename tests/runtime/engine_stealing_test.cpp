@@ -143,7 +143,7 @@ TEST_CASE("work stealing: a worker stuck in a long service has its streams serve
   }
 }
 
-TEST_CASE("work stealing: a stream its owner finds on the helper is put off, then served; its frames unchanged",
+TEST_CASE("work stealing: a stream its owner finds on the helper is put off, then served with its frames unchanged",
           "[engine][stealing]") {
   // Worker 0 owns H and A. H's burst holds worker 0; A's burst, right after, waits and is taken
   // over by worker 1, which then spends milliseconds on it. Meanwhile worker 0 is done with H

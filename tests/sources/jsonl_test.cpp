@@ -63,7 +63,7 @@ TEST_CASE("the paper's 'what' (Appendix A.1) in Apple notation, with comments an
   CHECK(a.duration.seconds == 3.01);
 }
 
-TEST_CASE("stress and destressed fields; notations", "[sources][jsonl]") {
+TEST_CASE("stress and destressed fields, notations", "[sources][jsonl]") {
   PhonemeEventLine l;
   REQUIRE(parse_phoneme_event_line(R"({"phoneme":"AH","start":0,"end":0.1,"stress":1})", l).empty());
   CHECK(l.is_event);

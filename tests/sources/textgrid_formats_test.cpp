@@ -194,7 +194,7 @@ TEST_CASE("a label spelling two phonemes splits its interval as documented",
   CHECK(!a.phonemes[3].word_last);
 }
 
-TEST_CASE("gaps between intervals become Silence; consecutive pauses merge",
+TEST_CASE("gaps between intervals become Silence, consecutive pauses merge",
           "[sources][textgrid][pauses]") {
   const std::string text =
       "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n0 1 <exists> 1\n"

@@ -126,7 +126,7 @@ TEST_CASE("synth: numbers and symbols are spoken and belong to their word") {
   CHECK(s.unmapped.empty());
 }
 
-TEST_CASE("synth: blank text is silence of length zero; bad input is a clear error") {
+TEST_CASE("synth: blank text is silence of length zero, bad input is a clear error") {
   const auto s = synthesize(" \n\t ");
   CHECK(s.samples.empty());
   CHECK(s.speech.phonemes.empty());

@@ -129,7 +129,7 @@ TEST_CASE("recognizer feed decodes a jump in first_sample as silence: later even
   CHECK(pause_in_gap);
 }
 
-TEST_CASE("recognizer feed: a full ring drops whole blocks and counts them; stop() abandons", "[speech][recognizer][feed]") {
+TEST_CASE("recognizer feed: a full ring drops whole blocks and counts them, stop() abandons", "[speech][recognizer][feed]") {
   const AudioClip clip = corpus_clip("espeak_bilabial");
   RecognizerFeedConfig config;
   config.recognizer.sample_rate = clip.sample_rate;

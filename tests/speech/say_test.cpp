@@ -162,7 +162,7 @@ TEST_CASE("say: through JACK to oscdump, MBP at every bilabial, anticipation at 
   CHECK(anticipated == 9);  // all but the first "b" (13 ms into the audio)
 }
 
-TEST_CASE("say: --stdin speaks each line; blank lines are skipped, bad lines reported", "[say]") {
+TEST_CASE("say: --stdin speaks each line: blank lines are skipped, bad lines reported", "[say]") {
   const std::string csv = nt::temp_path("stdin.csv");
   const std::string phonemes = nt::temp_path("stdin.jsonl");
   const std::string log = nt::temp_path("stdin.log");

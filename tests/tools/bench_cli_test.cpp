@@ -144,7 +144,7 @@ TEST_CASE("bench: the table, --max with two streams, and --compare against a sav
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("bench: --sweep-latency; at a look-ahead beyond the model horizon streaming equals offline") {
+TEST_CASE("bench: --sweep-latency: at a look-ahead beyond the model horizon streaming equals offline") {
   const auto r = jali::test::run_jali("bench --seconds 2 --sweep-latency 0,40,3000 --json");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
@@ -191,7 +191,7 @@ TEST_CASE("bench: --cpu-latency -1 runs without a CPU latency request and says s
   CHECK(j["frames"].get<std::uint64_t>() > 0);
 }
 
-TEST_CASE("bench: histogram values are exact below 128 and within 1/128 above; quantiles by rank") {
+TEST_CASE("bench: histogram values are exact below 128 and within 1/128 above, quantiles by rank") {
   HdrHistogram h;
   CHECK(h.quantile(0.5) == 0);
   for (std::int64_t v = 0; v < 128; ++v) CHECK(HdrHistogram::upper_of(HdrHistogram::index_of(v)) == v);
