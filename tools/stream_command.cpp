@@ -20,7 +20,6 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -30,6 +29,7 @@
 #include "runtime/audio_file.h"
 #include "runtime/engine/engine.h"
 #include "runtime/engine/replay_feeder.h"
+#include "runtime/export/output_file.h"
 #include "runtime/input_error.h"
 #include "runtime/sinks/csv_sink.h"
 #include "runtime/sinks/jsonl_sink.h"
@@ -90,10 +90,10 @@ void recognize(Input& in, std::size_t block) {
 }
 
 // The recognized events as JSON lines (docs/phoneme-events.md) plus each event's "available"
-// media time; `jali stream --phonemes` and `jali render --phonemes` read the file back.
+// media time; `jali stream --phonemes` and `jali render --phonemes` read the file back. Written
+// whole through the staged writer: a failure leaves no half-written file.
 void write_recognized(const Input& in, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw jali::InputError("cannot write " + path);
+  std::string text;
   char line[192];
   for (std::size_t i = 0; i < in.speech.phonemes.size(); ++i) {
     const jali::PhonemeEvent& e = in.speech.phonemes[i];
@@ -101,9 +101,9 @@ void write_recognized(const Input& in, const std::string& path) {
     std::snprintf(line, sizeof line, "{\"phoneme\":\"%s\",\"start\":%.6f,\"end\":%.6f,\"available\":%.6f}\n",
                   label.c_str(), e.start.seconds, e.end.seconds,
                   static_cast<double>(in.release[i]) / in.clip.sample_rate);
-    out << line;
+    text += line;
   }
-  if (!out.flush()) throw jali::InputError("cannot write " + path);
+  jali::write_output(path, text);
 }
 
 int run_stream(int argc, char** argv) {
