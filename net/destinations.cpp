@@ -17,7 +17,11 @@ std::vector<DestinationConfig> destinations_from_options(const std::vector<std::
                                                          const std::vector<std::string>& profile,
                                                          const std::vector<std::string>& map,
                                                          const EncoderConfig& common) {
-  if (profile.size() > osc.size() && !osc.empty())
+  // A profile or map belongs to a destination: without one it would silently do nothing.
+  if (osc.empty() && (!profile.empty() || !map.empty()))
+    throw InputError(std::string(profile.empty() ? "--map '" + map.front() : "--profile '" + profile.front()) +
+                     "' given without --osc: each applies to the --osc HOST:PORT destination in the same place");
+  if (profile.size() > osc.size())
     throw InputError("--profile given " + std::to_string(profile.size()) + " times for " +
                      std::to_string(osc.size()) + " --osc destinations (expected at most one each)");
   if (map.size() > osc.size())

@@ -3,7 +3,8 @@
 // `jali say`): --osc HOST:PORT (repeatable, IPv4, IPv6 as [addr]:port, or a name),
 // --profile NAME (one per destination, in the same order; a missing one repeats the last given,
 // native when none is), --map FILE (one per destination, same order; "-" or a missing one keeps
-// the profile's shipped map). A HOST without :PORT gets the profile's default port.
+// the profile's shipped map). A HOST without :PORT gets the profile's default port. A --profile
+// or --map without any --osc is an error (it would do nothing).
 // Throws jali::InputError with the option and value at fault. Configuration time only.
 #include <string>
 #include <vector>

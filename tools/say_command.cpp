@@ -106,9 +106,9 @@ int run_say(int argc, char** argv) {
   app.add_option("--voice", voice, "espeak-ng voice (espeak-ng --voices); the phoneme table is en-us");
   app.add_option("--rate", rate_wpm, "speaking rate, words per minute")->check(CLI::Range(80, 450));
   app.add_option("--pitch", pitch, "espeak-ng pitch 0..100")->check(CLI::Range(0, 100));
-  app.add_option("--osc", osc, "publish frames to HOST:PORT (repeatable)");
-  app.add_option("--profile", profile, "wire profile per --osc: " + jali::net::profile_names());
-  app.add_option("--map", map, "retargeting map file per --osc ('-' = the profile's own)");
+  auto* osc_option = app.add_option("--osc", osc, "publish frames to HOST:PORT (repeatable)");
+  app.add_option("--profile", profile, "wire profile per --osc: " + jali::net::profile_names())->needs(osc_option);
+  app.add_option("--map", map, "retargeting map file per --osc ('-' = the profile's own)")->needs(osc_option);
   app.add_option("--wav", wav_path, "write the synthesized audio (all utterances, 22050 Hz WAV)");
   app.add_option("--csv", csv_path, "write the frames as CSV (t,ja,li,jaw,<visemes>)");
   app.add_option("--phonemes-out", phonemes_path, "write espeak-ng's timed phonemes as JSON lines");

@@ -9,20 +9,25 @@
 namespace jali::cli {
 
 void add_sink_options(CLI::App& app, SinkOptions& options, const std::string& meter_help) {
-  app.add_option("--osc", options.osc, "publish frames over UDP/OSC to HOST:PORT (repeatable; IPv6 as [addr]:port)");
+  auto* osc =
+      app.add_option("--osc", options.osc, "publish frames over UDP/OSC to HOST:PORT (repeatable; IPv6 as [addr]:port)");
+  // A profile or map belongs to a destination: refused at once without one, before any work.
   app.add_option("--profile", options.profiles,
-                 "profile per --osc destination: native, vmc, vmc1, arkit, arkit-osc, oculus, oculus-osc");
-  app.add_option("--map", options.maps, "retargeting map file per --osc destination (overrides the profile's)");
+                 "profile per --osc destination: native, vmc, vmc1, arkit, arkit-osc, oculus, oculus-osc")
+      ->needs(osc);
+  app.add_option("--map", options.maps, "retargeting map file per --osc destination (overrides the profile's)")
+      ->needs(osc);
   app.add_flag("--meter", options.meter, meter_help);
 }
 
 void OscAndMeterSinks::attach(const SinkOptions& options, engine::Engine& engine, double fps, double latency_ms) {
-  if (!options.osc.empty()) {
-    net::EncoderConfig common;
-    common.fps = static_cast<float>(fps);
-    common.latency_ms = static_cast<float>(latency_ms);
-    net::PublisherConfig pc;
-    pc.destinations = net::destinations_from_options(options.osc, options.profiles, options.maps, common);
+  net::EncoderConfig common;
+  common.fps = static_cast<float>(fps);
+  common.latency_ms = static_cast<float>(latency_ms);
+  net::PublisherConfig pc;
+  // Also without --osc: a --profile or --map given alone is refused there.
+  pc.destinations = net::destinations_from_options(options.osc, options.profiles, options.maps, common);
+  if (!pc.destinations.empty()) {
     osc_ = std::make_unique<sinks::OscPublisherSink>(std::move(pc));
     engine.add_sink(*osc_);
   }
