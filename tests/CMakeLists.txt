@@ -27,6 +27,10 @@ function(jali_test_suite name dir)
   # Suites that start threads also use devices (the JACK server) and loopback ports: their
   # tests run one at a time (RESOURCE_LOCK), in parallel with the other suites. LOCK_TAGGED: of
   # this suite, only the tests tagged [devices_and_ports] take the lock.
+  # An entry never passes without running its test case (catch_main.cpp): a run whose test spec
+  # matches nothing fails, and so does every run of a suite with a test case name its entry
+  # cannot select (a ';' splits the name here, in a CMake list; '\' and a leading '~' change
+  # what Catch selects).
   set(discover TEST_PREFIX "${dir}: " EXTRA_ARGS --warn NoAssertions)
   set(lock RESOURCE_LOCK devices_and_ports)
   if("threaded" IN_LIST S_LABELS)
