@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "lanes.h"
 
@@ -46,7 +47,7 @@ FeatureExtractor::FeatureExtractor(const FeatureConfig& config) : config_(config
   summary_.pitch_decimation = D;
   summary_.pitch_rate_hz = fs_ / D;
 
-  intensity_ = analysis::IntensityWindow(fs_, config_.intensity_min_pitch_hz);
+  analysis::IntensityWindow intensity_window(fs_, config_.intensity_min_pitch_hz);
   decimator_ = analysis::FirDecimator(D);
   pitch_ = analysis::PitchCandidateAnalyzer(summary_.pitch_rate_hz, config_.pitch_floor_hz,
                                             config_.pitch_ceiling_hz, config_.max_candidates,
@@ -54,6 +55,18 @@ FeatureExtractor::FeatureExtractor(const FeatureConfig& config) : config_(config
   path_ = analysis::PitchPath(path_config(config_, pitch_.ceiling_hz()));
   const int N = hf_length(config_.sample_rate);
   hf_ = analysis::HfBandEnergy(fs_, N, N / 4, summary_.hf_low_hz, summary_.hf_high_hz, config_.hf_smoothing_hz);
+  const int H = hf_.hop();
+
+  const double step_samples = config_.step * fs_;
+  const std::size_t chunk = 64;
+  const std::size_t in_need = static_cast<std::size_t>(2 * intensity_window.half() + 1 + decimator_.taps() +
+                                                       2 * N + step_samples) + chunk;
+  // Frames between their intensity window's first chunk and their computation: those whose
+  // windows overlap the last in_need samples and the chunk being added, and a few to spare.
+  constexpr int kMaxIntensityChunk = 256;
+  const int open_frames =
+      static_cast<int>(std::ceil(static_cast<double>(in_need + kMaxIntensityChunk) / step_samples)) + 4;
+  intensity_ = analysis::StreamingIntensity(std::move(intensity_window), fs_, config_.step, open_frames);
   if (config_.table_interner != nullptr) {
     analysis::TableInterner& tables = *config_.table_interner;
     intensity_.share_tables(tables);
@@ -61,12 +74,6 @@ FeatureExtractor::FeatureExtractor(const FeatureConfig& config) : config_(config
     pitch_.share_tables(tables);
     hf_.share_tables(tables);
   }
-  const int H = hf_.hop();
-
-  const double step_samples = config_.step * fs_;
-  const std::size_t chunk = 64;
-  const std::size_t in_need = static_cast<std::size_t>(2 * intensity_.half() + 1 + decimator_.taps() +
-                                                       2 * N + step_samples) + chunk;
   input_ = analysis::SampleRing<float>(2 * in_need + 1024);
   pitch_signal_ = analysis::SampleRing<float>(
       2 * (static_cast<std::size_t>(pitch_.span()) + in_need / static_cast<std::size_t>(D)) + 256);
@@ -74,16 +81,20 @@ FeatureExtractor::FeatureExtractor(const FeatureConfig& config) : config_(config
   pending_.resize(static_cast<std::size_t>(config_.pitch_lookahead_frames) + 2);
   for (Pending& p : pending_) p.autocorrelation.assign(pitch_.autocorrelation().size(), 0.0);
 
-  const double intensity_need = (intensity_.half() + 1) / fs_;
+  const double intensity_need = (intensity_.window().half() + 1) / fs_;
   const double pitch_need = (pitch_.span() / 2 + 1) / summary_.pitch_rate_hz +
                             (decimator_.taps() / 2 + D) / fs_;
-  const double hf_need = intensity_.half_seconds() + 2.0 * N / fs_;
+  const double hf_need = intensity_.window().half_seconds() + 2.0 * N / fs_;
   summary_.latency_seconds = std::max({intensity_need, pitch_need, hf_need}) +
                              config_.pitch_lookahead_frames * config_.step;
 }
 
 std::size_t FeatureExtractor::max_frames(std::size_t block_samples) const noexcept {
-  return static_cast<std::size_t>(std::ceil(block_samples / (config_.step * fs_))) + 2;
+  // Frames become ready as the input passes their thresholds, but the high band moves in
+  // sub-frame hops and the pitch signal in decimated samples: one sample can complete a hop
+  // that frees several frames when the step is shorter than a hop.
+  const double granularity = hf_.hop() + decimator_.factor();
+  return static_cast<std::size_t>(std::ceil((static_cast<double>(block_samples) + granularity) / (config_.step * fs_))) + 2;
 }
 
 std::size_t FeatureExtractor::max_flush_frames() const noexcept {
@@ -95,10 +106,7 @@ MediaTime FeatureExtractor::analysed_until() const noexcept {
   return MediaTime(static_cast<double>(emitted_) * config_.step);
 }
 
-std::int64_t FeatureExtractor::intensity_centre(std::int64_t k) const noexcept {
-  // Praat: Sampled_xToNearestIndex(t) with sample n (0-based) centred at (n + 0.5) / fs.
-  return static_cast<std::int64_t>(std::floor(frame_time(k) * fs_ + 1e-6));
-}
+std::int64_t FeatureExtractor::intensity_centre(std::int64_t k) const noexcept { return intensity_.centre(k); }
 
 double FeatureExtractor::hf_subframe_centre(std::int64_t j) const noexcept {
   return static_cast<double>(j) * hf_.hop() + 0.5 * (hf_.hop() - hf_.taper());
@@ -106,7 +114,7 @@ double FeatureExtractor::hf_subframe_centre(std::int64_t j) const noexcept {
 
 std::int64_t FeatureExtractor::last_hf_subframe(std::int64_t k) const noexcept {
   // The last sub-frame whose centre is inside frame k's Kaiser window.
-  const double limit = (frame_time(k) + intensity_.half_seconds()) * fs_ - 0.5 * (hf_.hop() - hf_.taper());
+  const double limit = (frame_time(k) + intensity_.window().half_seconds()) * fs_ - 0.5 * (hf_.hop() - hf_.taper());
   return static_cast<std::int64_t>(std::floor(limit / hf_.hop()));
 }
 
@@ -149,7 +157,7 @@ void FeatureExtractor::ingest(std::span<const float> samples) noexcept {
 bool FeatureExtractor::frame_ready(std::int64_t k, bool at_end) const noexcept {
   if (at_end) {
     if (k > last_frame_) return false;
-  } else if (input_.end() < intensity_centre(k) + intensity_.half() + 1) {
+  } else if (input_.end() < intensity_centre(k) + intensity_.window().half() + 1) {
     return false;
   }
   const std::int64_t first = pitch_.first_sample(frame_time(k));
@@ -172,6 +180,13 @@ void FeatureExtractor::pump(bool at_end) noexcept {
     decimator_.apply(input_.view(first, static_cast<std::size_t>(D * (count - 1) + taps)), count, y);
     pitch_signal_.push(std::span<const float>(y, static_cast<std::size_t>(count)));
   }
+  // Intensity: each whole chunk adds its share to the frames it belongs to while it is in
+  // the cache (the samples after the end of the stream, zeros for the other analyses, are
+  // left out).
+  const std::int64_t limit = flushed_ ? end_sample_ : std::numeric_limits<std::int64_t>::max();
+  const int chunk = intensity_.chunk();
+  while (input_.end() >= intensity_.added_until() + chunk)
+    intensity_.add_chunk(input_.view(intensity_.added_until(), static_cast<std::size_t>(chunk)), next_frame_, limit);
   // High-band sub-frames: sub-frame j covers samples [j H - T, (j + 1) H).
   const int H = hf_.hop();
   for (;;) {
@@ -184,14 +199,14 @@ void FeatureExtractor::pump(bool at_end) noexcept {
 
 void FeatureExtractor::compute_frame(std::int64_t k, bool at_end) noexcept {
   const double t = frame_time(k);
-  // Intensity: the window is clipped to the samples that exist (Praat).
-  const int half = intensity_.half();
-  const std::int64_t lo_index = intensity_centre(k) - half;
-  const int lo = lo_index < 0 ? static_cast<int>(-lo_index) : 0;
-  int hi = 2 * half + 1;
-  if (at_end) hi = static_cast<int>(std::min<std::int64_t>(hi, end_sample_ - lo_index));
+  // Intensity: the window is clipped to the samples that exist (Praat); all but its last
+  // few samples were added as they arrived (pump()).
+  const int half = intensity_.window().half();
+  const std::int64_t limit = at_end ? end_sample_ : std::numeric_limits<std::int64_t>::max();
+  const std::int64_t added = intensity_.added_until();
+  const std::int64_t tail = std::max<std::int64_t>(0, intensity_.window_end(k, limit) - added);
   Pending& p = pending_[static_cast<std::size_t>(k) % pending_.size()];
-  p.intensity_power = intensity_.power(input_.view(lo_index, static_cast<std::size_t>(2 * half + 1)), lo, hi);
+  p.intensity_power = intensity_.power(k, input_.view(added, static_cast<std::size_t>(tail)), limit);
 
   // High band: Kaiser-weighted mean of the sub-frame energies around t.
   const int H = hf_.hop();
@@ -199,7 +214,7 @@ void FeatureExtractor::compute_frame(std::int64_t k, bool at_end) noexcept {
   const std::int64_t j0 = std::max<std::int64_t>(0, j1 - (2 * half) / H - 2);
   double num = 0.0, den = 0.0;
   for (std::int64_t j = j0; j <= j1; ++j) {
-    const double w = intensity_.weight_at_sample(std::llround(hf_subframe_centre(j)) - intensity_centre(k));
+    const double w = intensity_.window().weight_at_sample(std::llround(hf_subframe_centre(j)) - intensity_centre(k));
     num += w * hf_energy_.view(j, 1)[0];
     den += w;
   }

@@ -20,6 +20,7 @@
 #include "fir_decimator.h"
 #include "hf_band_energy.h"
 #include "intensity_window.h"
+#include "streaming_intensity.h"
 #include "pitch_candidates.h"
 #include "pitch_path.h"
 #include "sample_ring.h"
@@ -72,7 +73,7 @@ class FeatureExtractor {
   FeatureConfig config_;
   AnalysisSummary summary_;
   double fs_ = 0.0;
-  analysis::IntensityWindow intensity_;
+  analysis::StreamingIntensity intensity_;
   analysis::FirDecimator decimator_;
   analysis::PitchCandidateAnalyzer pitch_;
   analysis::PitchPath path_;

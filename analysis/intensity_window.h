@@ -3,7 +3,8 @@
 // squared, averaged under a Kaiser window of physical length 6.4 / minimum_pitch
 // (beta = 2 pi^2 + 0.5, effective length ~3.2 / minimum_pitch), divided by the
 // auditory threshold (2e-5 Pa)^2 and expressed in dB; -300 dB below 1e-30.
-// For 100 Hz: 64 ms window. Constructed once; power() is noexcept.
+// For 100 Hz: 64 ms window. This is the window; StreamingIntensity sums a stream's frames
+// under it. Constructed once; reading it is noexcept.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -27,9 +28,10 @@ class IntensityWindow {
     return offset < -half_ || offset > half_ ? 0.0 : w_[static_cast<std::size_t>(offset + half_)];
   }
 
-  // x: the 2*half()+1 samples centred on the frame's centre sample. Only x[lo, hi) exist
-  // (Praat clips the window to the sound); the rest are ignored. Returns mean power (Pa^2).
-  double power(std::span<const float> x, int lo, int hi) const noexcept;
+  // The weights of the whole window, 2*half()+1 of them, centre at half().
+  std::span<const float> weights() const noexcept { return w_.span(); }
+  // cumulative_weights()[i] = sum of weights()[0 .. i) in double, 2*half()+2 of them.
+  std::span<const double> cumulative_weights() const noexcept { return cumulative_.span(); }
 
   // Swaps the tables for `tables`' equal ones (construction time; values unchanged).
   void share_tables(TableInterner& tables);
@@ -39,7 +41,7 @@ class IntensityWindow {
   double half_seconds_ = 0.0;
   double beta_ = 0.0, i0_beta_ = 1.0;
   SharedTable<float> w_;
-  double full_lane_sum_w_ = 0.0;  // sum of w_ as power() adds it up, for whole windows
+  SharedTable<double> cumulative_;
 };
 
 // dB re (2e-5 Pa)^2, Praat's floor: -300 dB for power < 1e-30 (after dividing by 4e-10).

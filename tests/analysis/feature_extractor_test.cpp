@@ -2,6 +2,7 @@
 // contract, configuration errors and bad audio (NaN/Inf, DC, clipping, silence, tiny files).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -98,6 +99,32 @@ TEST_CASE("random block sizes give bit-identical frames", "[analysis][determinis
       INFO(id << " blocks of " << fixed);
       require_identical(whole, run_blocks(c, x, [&] { return fixed; }));
     }
+  }
+}
+
+TEST_CASE("bit-identical frames at the extremes of step and intensity window", "[analysis][determinism]") {
+  // The longest intensity window over the shortest step keeps ~320 frames' sums open at once;
+  // the shortest window over the longest step, windows shorter than a step.
+  int rate = 0;
+  const auto speech = corpus("human_alsa_front_left", &rate);
+  const std::vector<float> x(speech.begin(), speech.begin() + std::min<std::ptrdiff_t>(speech.size(), rate));
+  struct Extreme {
+    double step, min_pitch;
+  };
+  for (const Extreme e : {Extreme{0.001, 20.0}, Extreme{0.05, 1000.0}, Extreme{0.003, 75.0}}) {
+    auto c = config_for(rate);
+    c.step = e.step;
+    c.intensity_min_pitch_hz = e.min_pitch;
+    INFO("step " << e.step << " s, intensity minimum pitch " << e.min_pitch << " Hz");
+    const auto whole = run_whole(c, x);
+    REQUIRE(whole.size() == static_cast<std::size_t>(std::floor(1.0 / e.step + 1e-9)) + 1);  // 1 s
+    std::mt19937 rng(99);
+    std::uniform_int_distribution<std::size_t> size(1, 3000);
+    require_identical(whole, run_blocks(c, x, [&] { return size(rng); }));
+    require_identical(whole, run_blocks(c, x, [] { return std::size_t{1}; }));
+    // Speech is in there: not every frame is at the floor.
+    CHECK(std::count_if(whole.begin(), whole.end(), [](const FeatureFrame& f) { return f.intensity_db > 30.0f; }) >
+          static_cast<std::ptrdiff_t>(whole.size() / 4));
   }
 }
 

@@ -19,6 +19,7 @@
 #include "analysis/intensity_window.h"
 #include "analysis/pitch_candidates.h"
 #include "analysis/pitch_path.h"
+#include "analysis/streaming_intensity.h"
 #include "runtime/audio_file.h"
 
 namespace {
@@ -108,21 +109,35 @@ void BM_KernelDecimator48k(benchmark::State& state) {
   state.SetLabel(std::to_string(d.taps()) + " taps, 8 outputs");
 }
 
-// Praat's intensity of one frame: the 64 ms Kaiser window (100 Hz minimum pitch) over 48 kHz.
+// Praat's intensity (64 ms Kaiser window, 100 Hz minimum pitch, 48 kHz), streamed: per
+// iteration, the chunks that complete the next frame's window, added to every frame they
+// belong to, and that frame's power.
 void BM_KernelIntensityFrame48k(benchmark::State& state) {
   const At48k s;
-  const IntensityWindow w(s.c.sample_rate, s.c.intensity_min_pitch_hz);
   const auto& x = speech();
-  const std::size_t width = static_cast<std::size_t>(2 * w.half() + 1);
-  const auto hop = static_cast<std::size_t>(s.c.step * s.c.sample_rate);
-  std::size_t at = 0;
+  const IntensityWindow window(s.c.sample_rate, s.c.intensity_min_pitch_hz);
+  const auto n = static_cast<std::int64_t>(x.size());
+  const auto make = [&] { return StreamingIntensity(window, s.c.sample_rate, s.c.step, 16); };
+  StreamingIntensity intensity = make();
+  std::int64_t k = 0;
   for (auto _ : state) {
-    if (at + width > x.size()) at = 0;
-    benchmark::DoNotOptimize(w.power(std::span(x).subspan(at, width), 0, static_cast<int>(width)));
-    at += hop;
+    std::int64_t end = intensity.window_end(k, n);
+    if (end >= n) {  // the recording again, from a fresh stream
+      state.PauseTiming();
+      intensity = make();
+      k = 0;
+      end = intensity.window_end(k, n);
+      state.ResumeTiming();
+    }
+    while (intensity.added_until() + intensity.chunk() <= end)
+      intensity.add_chunk(std::span(x).subspan(static_cast<std::size_t>(intensity.added_until()), static_cast<std::size_t>(intensity.chunk())),
+                          k, n);
+    const auto added = static_cast<std::size_t>(intensity.added_until());
+    benchmark::DoNotOptimize(intensity.power(k, std::span(x).subspan(added, static_cast<std::size_t>(end) - added), n));
+    ++k;
   }
   calls_per_stream_second(state, 1.0 / s.c.step);
-  state.SetLabel(std::to_string(width) + " samples");
+  state.SetLabel(std::to_string(2 * window.half() + 1) + "-sample window, 10 ms step");
 }
 
 // One high-band sub-frame: taper, 512-point real FFT, the 8-20 kHz band's energy.
