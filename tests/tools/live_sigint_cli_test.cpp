@@ -72,7 +72,8 @@ class LiveProcess {
 
 }  // namespace
 
-TEST_CASE("jali live: Ctrl-C ends it with exit code 130, announce and time tags as configured", "[live][osc][sigint]") {
+TEST_CASE("jali live: Ctrl-C ends it with exit code 130, announce and time tags as configured",
+          "[live][osc][sigint][devices_and_ports]") {
   if (!jack_running()) {
     WARN("SKIPPED: no JACK server running (source tools/scripts/jack-dummy.sh; start_jack_dummy)");
     SUCCEED("skipped: no JACK server");
