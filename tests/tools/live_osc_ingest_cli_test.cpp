@@ -43,7 +43,7 @@ TEST_CASE("jali live --phonemes-from osc: oscsend phonemes shape the live frames
   // Media time of the stream is ~0.5 s now: these are ahead of the audio, as an aligner's are
   // not, but as a TTS engine's are.
   REQUIRE(std::system(("oscsend 127.0.0.1 " + port + " /jali/phoneme isffiii 0 M 2.5 2.6 0 0 1").c_str()) == 0);
-  REQUIRE(std::system(("oscsend 127.0.0.1 " + port + " /jali/phoneme isffiii 0 AA1 2.6 2.9 0 0 2").c_str()) == 0);
+  REQUIRE(std::system(("oscsend 127.0.0.1 " + port + " /jali/phoneme isffiii 0 AA1 2.6 2.9 1 0 2").c_str()) == 0);
   for (int i = 0; i < 300 && !std::filesystem::exists(rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   REQUIRE(std::filesystem::exists(rc));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
