@@ -151,7 +151,14 @@ TEST_CASE("work stealing: a stream its owner finds on the helper is put off, the
   // again, retry) and never service A beside the helper. Worker 1 is kept awake by L.
   const Utterance u = load_utterance("human_alsa_front_left");
   sinks::MemorySink sink;
-  engine::Engine e(two_workers(engine::EngineConfig{}.steal_after_seconds));  // the default threshold
+  engine::EngineConfig ec = two_workers(engine::EngineConfig{}.steal_after_seconds);  // the default threshold
+  // A's burst comes out of one service as 2160 frames at once, more than a sink queue of the
+  // default size (1024 frames) holds: the sink thread must take them while the helper makes
+  // them, and one kept off its CPU for ~20 ms (a loaded host, or a platform stall:
+  // docs/engine.md) lost 95 of A's frames, dropped and counted as documented. What is checked
+  // here is the put-off path, not the sinks' back-pressure: the queue holds all of A's frames.
+  ec.sink_queue_seconds = 60.0;
+  engine::Engine e(ec);
   // A's bursts are three times H's: worker 1, having taken A over during H's burst, is still on
   // it well after worker 0 is done with H and comes back for A's small blocks.
   const engine::StreamConfig sc = stream_on(u, 0, 120.0);
@@ -164,9 +171,15 @@ TEST_CASE("work stealing: a stream its owner finds on the helper is put off, the
   std::vector<float> a_audio;  // everything A was given, for the reference
   std::uint64_t heavy_at = 0, a_at = 0;
   for (int round = 0; round < 3; ++round) {
-    push_tiled(e.input(heavy), u, heavy_at, h_burst);
+    // Both bursts are tiled before H's is pushed, so that A's follows 1 ms after it. Tiling A's
+    // 36 s in between took about as long as worker 0's service of H (10-30 ms here): worker 0 was
+    // then at times done with H before A came, served A itself and nobody helped (~2 % of runs).
+    const std::vector<float> h_block = tiled(u, heavy_at, h_burst);
+    const std::vector<float> a_block = tiled(u, a_at, a_burst);
+    push_block(e.input(heavy), h_block, heavy_at);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    push_tiled(e.input(a), u, a_at, a_burst, &a_audio);
+    push_block(e.input(a), a_block, a_at);
+    a_audio.insert(a_audio.end(), a_block.begin(), a_block.end());
     for (int i = 0; i < 60; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
       push_tiled(e.input(a), u, a_at, 256, &a_audio);

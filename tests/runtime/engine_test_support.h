@@ -60,18 +60,29 @@ inline engine::ReplayStream aligned_replay(engine::StreamInput& input, const Utt
   return r;
 }
 
-// Hands `n` samples of `u`, tiled, from stream sample `at` on, to `in` at once (4096 a block,
-// all stamped now: seconds of audio in flight together); appends them to `keep` if given.
-inline void push_tiled(engine::StreamInput& in, const Utterance& u, std::uint64_t& at, std::size_t n,
-                       std::vector<float>* keep = nullptr) {
+// `n` samples of `u`, tiled, from stream sample `at` on.
+inline std::vector<float> tiled(const Utterance& u, std::uint64_t at, std::size_t n) {
   std::vector<float> block(n);
   for (std::size_t i = 0; i < n; ++i) block[i] = u.clip.samples[(at + i) % u.clip.samples.size()];
-  for (std::size_t off = 0; off < n; off += 4096) {
-    const std::size_t k = std::min<std::size_t>(4096, n - off);
-    REQUIRE(in.push_audio(std::span<const float>(block).subspan(off, k), at + off, rt::steady_now_ns()));
+  return block;
+}
+
+// Hands `block` to `in` from stream sample `at` on, at once (4096 a block, all stamped now:
+// seconds of audio in flight together); advances `at` past it.
+inline void push_block(engine::StreamInput& in, std::span<const float> block, std::uint64_t& at) {
+  for (std::size_t off = 0; off < block.size(); off += 4096) {
+    const std::size_t k = std::min<std::size_t>(4096, block.size() - off);
+    REQUIRE(in.push_audio(block.subspan(off, k), at + off, rt::steady_now_ns()));
   }
+  at += block.size();
+}
+
+// push_block of `n` samples of `u`, tiled from `at` on; appends them to `keep` if given.
+inline void push_tiled(engine::StreamInput& in, const Utterance& u, std::uint64_t& at, std::size_t n,
+                       std::vector<float>* keep = nullptr) {
+  const std::vector<float> block = tiled(u, at, n);
+  push_block(in, block, at);
   if (keep != nullptr) keep->insert(keep->end(), block.begin(), block.end());
-  at += n;
 }
 
 struct EngineRun {
