@@ -161,7 +161,6 @@ EngineStats Engine::stats() const {
     t.worker = s.worker;
     t.sample_rate = s.config.pipeline.sample_rate;
     t.fps = s.config.pipeline.fps;
-    t.latency_seconds = static_cast<double>(c.latency_us.load(std::memory_order_relaxed)) / 1e6;
     t.deadline_seconds = s.config.deadline_seconds;
     t.finished = c.finished.load(std::memory_order_acquire);
     t.frames = c.frames.load(std::memory_order_relaxed);
@@ -184,9 +183,11 @@ EngineStats Engine::stats() const {
     t.pulses_dropped = c.pulses_dropped.load(std::memory_order_relaxed);
     t.controls_queued = s.input.controls().pushed();
     t.controls_dropped = s.input.controls().dropped();
-    t.controls_applied = c.controls_applied.load(std::memory_order_relaxed);
-    t.controls_rejected = c.controls_rejected.load(std::memory_order_relaxed);
+    // Acquire, and before the state they set: a count includes only controls whose state is seen.
+    t.controls_applied = c.controls_applied.load(std::memory_order_acquire);
+    t.controls_rejected = c.controls_rejected.load(std::memory_order_acquire);
     t.muted = c.muted.load(std::memory_order_relaxed);
+    t.latency_seconds = static_cast<double>(c.latency_us.load(std::memory_order_relaxed)) / 1e6;
     t.latency_max_ns = c.latency_max_ns.load(std::memory_order_relaxed);
     const std::int64_t sum = c.latency_sum_ns.load(std::memory_order_relaxed);
     t.latency_mean_ns = t.frames > 0 ? static_cast<double>(sum) / static_cast<double>(t.frames) : 0.0;

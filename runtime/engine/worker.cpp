@@ -220,7 +220,9 @@ void Worker::take_controls(EngineStream& s) noexcept {
   bool any = false;
   while (s.input.controls_.try_pop(c)) {
     auto& n = apply(s, c) ? s.counters.controls_applied : s.counters.controls_rejected;
-    n.store(n.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    // Release: whoever reads the count (acquire) also sees the state the control set (muted,
+    // latency_us), stored just before.
+    n.store(n.load(std::memory_order_relaxed) + 1, std::memory_order_release);
     any = true;
   }
   // A shorter look-ahead may have made frames due right now.
