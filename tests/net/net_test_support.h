@@ -87,6 +87,10 @@ class Child {
   }
   bool started() const { return pid_ > 0; }
   std::string output() const { return read_file(out_); }
+  // Sends `sig` (e.g. SIGINT, as Ctrl-C would); wait() then collects the exit code.
+  void signal(int sig) const {
+    if (pid_ > 0 && !exited_) ::kill(pid_, sig);
+  }
   // Waits for the child to exit on its own; returns its exit code, or -1 on timeout.
   int wait(std::chrono::milliseconds timeout) {
     const auto end = std::chrono::steady_clock::now() + timeout;

@@ -5,70 +5,22 @@
 // its sound was captured: docs/protocol.md, "Time tags").
 #include <catch2/catch.hpp>
 
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <thread>
 
+#include "net/net_test_support.h"
 #include "tools/cli_support.h"
 #include "tools/osc_receiver.h"
-
-extern char** environ;
 
 using namespace std::chrono_literals;
 
 namespace {
 
 bool jack_running() { return std::system("jack_lsp >/dev/null 2>&1") == 0; }
-
-// `jali live ...` as a child with stderr in a file; killed by its pid if the test gives up.
-class LiveProcess {
- public:
-  LiveProcess(const std::vector<std::string>& args, const std::string& err_path) {
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    std::vector<std::string> argv{JALI_BINARY, "live"};
-    argv.insert(argv.end(), args.begin(), args.end());
-    std::vector<char*> p;
-    for (auto& a : argv) p.push_back(a.data());
-    p.push_back(nullptr);
-    if (posix_spawn(&pid_, JALI_BINARY, &fa, nullptr, p.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&fa);
-  }
-  ~LiveProcess() {
-    if (pid_ > 0 && !reaped_) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  bool started() const { return pid_ > 0; }
-  void signal(int sig) const { ::kill(pid_, sig); }
-  // The exit code, or -1 when it did not exit normally within the timeout.
-  int wait(std::chrono::milliseconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
-      int st = 0;
-      if (::waitpid(pid_, &st, WNOHANG) == pid_) {
-        reaped_ = true;
-        return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-      }
-      std::this_thread::sleep_for(10ms);
-    }
-    return -1;
-  }
-
- private:
-  pid_t pid_ = -1;
-  bool reaped_ = false;
-};
 
 }  // namespace
 
@@ -83,10 +35,10 @@ TEST_CASE("jali live: Ctrl-C ends it with exit code 130, announce and time tags 
   const auto csv = dir / "live.csv", err = dir / "live.err";
   jali::test::OscReceiver receiver;
   const double latency_ms = 60.0;
-  LiveProcess live({"--device", "system", "--client-name", "jali-sigint-" + std::to_string(::getpid()),
+  jali::net::test::Child live({JALI_BINARY, "live", "--device", "system", "--client-name", "jali-sigint-" + std::to_string(::getpid()),
                     "--phonemes-from", "none", "--fps", "30", "--latency", "60", "--osc", receiver.endpoint(),
-                    "--csv", csv.string()},
-                   err.string());
+                              "--csv", csv.string()},
+                             err.string());
   REQUIRE(live.started());
   // Frames flow: 30 of them is a second of capture.
   const bool flowing = receiver.wait_for("/jali/frame", 30, 20000ms);
