@@ -4,6 +4,7 @@
 
 #include <chrono>
 
+#include "net/datagram_batch.h"
 #include "net/spsc_queue.h"
 
 namespace jali::net {
@@ -34,23 +35,31 @@ struct Publisher::Impl {
     FrameEncoder encoder;
     UdpSocket* socket;
   };
-  // The sink the encoders write into: sends each datagram at once and counts the outcome.
+  // The sink the encoders write into: gathers each datagram into its socket's batch.
   struct Sender final : DatagramSink {
     Impl* impl = nullptr;
     Destination* dest = nullptr;
     void on_datagram(std::span<const std::byte> d) noexcept override {
-      switch (dest->socket->send_to(d, dest->endpoint)) {
-        case UdpSocket::SendResult::Sent: impl->datagrams_sent.fetch_add(1, std::memory_order_relaxed); break;
-        case UdpSocket::SendResult::WouldBlock: impl->datagrams_dropped.fetch_add(1, std::memory_order_relaxed); break;
-        case UdpSocket::SendResult::Error: impl->send_errors.fetch_add(1, std::memory_order_relaxed); break;
-      }
+      DatagramBatch& batch = dest->socket == &impl->v6 ? impl->v6_batch : impl->v4_batch;
+      batch.add(d, dest->endpoint, impl->send_counts);
     }
   };
+
+  // Sends both batches and publishes the counts.
+  void send_batches() noexcept {
+    v4_batch.send(send_counts);
+    v6_batch.send(send_counts);
+    datagrams_sent.store(send_counts.sent, std::memory_order_relaxed);
+    datagrams_dropped.store(send_counts.would_block, std::memory_order_relaxed);
+    send_errors.store(send_counts.errors, std::memory_order_relaxed);
+  }
 
   explicit Impl(std::size_t capacity) : queue(capacity) {}
 
   SpscQueue<Item> queue;
   UdpSocket v4, v6;
+  DatagramBatch v4_batch{v4}, v6_batch{v6};
+  SendCounts send_counts;  // publisher thread; published into the atomics below
   std::vector<Destination> destinations;
   bool stopped = false;  // owner thread only
   std::atomic<std::uint64_t> frames_submitted{0}, frames_dropped{0}, frames_published{0},
@@ -95,26 +104,43 @@ void Publisher::run() noexcept {
   Impl::Sender sender;
   sender.impl = &m;
   Item item;
+  // Frames queued together (many streams due at once) are encoded together and their
+  // datagrams sent in batches, a system call per batch instead of per datagram; a batch goes
+  // out as soon as the queue is empty, so no frame waits for a later one.
+  constexpr int kFramesPerBatch = 64;
   for (;;) {
     m.queue.pop_wait(item);
-    if (item.stop) return;
-    std::int64_t present = item.present_steady_ns != 0 ? item.present_steady_ns : item.frame.emit_ns;
-    if (present == 0) present = steady_now_ns();
-    const TimeTag tag = TimeTag::from_unix_ns(to_unix_ns(present));
-    for (auto& d : m.destinations) {
-      sender.dest = &d;
-      if (d.encoder.encode(item.frame, tag, sender) < 0)
-        m.encode_errors.fetch_add(1, std::memory_order_relaxed);
+    int taken = 0;
+    bool stop = false;
+    for (;;) {
+      if (item.stop) {
+        stop = true;
+        break;
+      }
+      std::int64_t present = item.present_steady_ns != 0 ? item.present_steady_ns : item.frame.emit_ns;
+      if (present == 0) present = steady_now_ns();
+      const TimeTag tag = TimeTag::from_unix_ns(to_unix_ns(present));
+      for (auto& d : m.destinations) {
+        sender.dest = &d;
+        if (d.encoder.encode(item.frame, tag, sender) < 0)
+          m.encode_errors.fetch_add(1, std::memory_order_relaxed);
+      }
+      if (++taken == kFramesPerBatch || !m.queue.try_pop(item)) break;
     }
-    m.frames_published.fetch_add(1, std::memory_order_relaxed);
+    m.send_batches();
+    // Published once sent, so a reader that sees a frame counted sees its datagrams counted.
+    m.frames_published.fetch_add(static_cast<std::uint64_t>(taken), std::memory_order_release);
+    if (stop) return;
   }
 }
 
 PublisherStats Publisher::stats() const noexcept {
   const Impl& m = *impl_;
   auto r = [](const std::atomic<std::uint64_t>& a) { return a.load(std::memory_order_relaxed); };
-  return {r(m.frames_submitted), r(m.frames_dropped), r(m.frames_published), r(m.datagrams_sent),
-          r(m.datagrams_dropped), r(m.send_errors), r(m.encode_errors)};
+  // Braced initialisers are evaluated in order: frames_published (acquire) before the datagram
+  // counts, which were stored before it.
+  return {r(m.frames_submitted), r(m.frames_dropped), m.frames_published.load(std::memory_order_acquire),
+          r(m.datagrams_sent), r(m.datagrams_dropped), r(m.send_errors), r(m.encode_errors)};
 }
 
 std::size_t Publisher::destinations() const noexcept { return impl_->destinations.size(); }

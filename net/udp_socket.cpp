@@ -7,6 +7,7 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -142,6 +143,76 @@ UdpSocket::SendResult UdpSocket::send_to(std::span<const std::byte> datagram, co
   if (n == static_cast<ssize_t>(datagram.size())) return SendResult::Sent;
   if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS)) return SendResult::WouldBlock;
   return SendResult::Error;
+}
+
+void UdpSocket::send_many(std::span<const OutgoingDatagram> datagrams, SendCounts& counts) noexcept {
+  mmsghdr headers[kMaxBatch];
+  iovec parts[kMaxBatch];
+  while (!datagrams.empty()) {
+    const std::size_t n = std::min(datagrams.size(), kMaxBatch);
+    for (std::size_t i = 0; i < n; ++i) {
+      const OutgoingDatagram& d = datagrams[i];
+      parts[i] = {const_cast<std::byte*>(d.bytes.data()), d.bytes.size()};
+      headers[i] = {};
+      headers[i].msg_hdr.msg_iov = &parts[i];
+      headers[i].msg_hdr.msg_iovlen = 1;
+      headers[i].msg_hdr.msg_name = const_cast<sockaddr_storage*>(&d.to->addr);
+      headers[i].msg_hdr.msg_namelen = d.to->len;
+    }
+    // sendmmsg stops at the first datagram that fails: count it by errno and go on after it.
+    std::size_t done = 0;
+    while (done < n) {
+      const int r = ::sendmmsg(fd_, headers + done, static_cast<unsigned>(n - done), MSG_DONTWAIT | MSG_NOSIGNAL);
+      if (r > 0) {
+        for (int i = 0; i < r; ++i) {
+          const std::size_t k = done + static_cast<std::size_t>(i);
+          (headers[k].msg_len == datagrams[k].bytes.size() ? counts.sent : counts.errors) += 1;
+        }
+        done += static_cast<std::size_t>(r);
+        continue;
+      }
+      if (r < 0 && errno == EINTR) continue;
+      (r < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS) ? counts.would_block : counts.errors) += 1;
+      ++done;
+    }
+    datagrams = datagrams.subspan(n);
+  }
+}
+
+int UdpSocket::receive_many(std::span<ReceivedDatagram> slots, int timeout_ms) noexcept {
+  const std::size_t n = std::min(slots.size(), kMaxBatch);
+  if (n == 0) return 0;
+  mmsghdr headers[kMaxBatch];
+  iovec parts[kMaxBatch];
+  for (std::size_t i = 0; i < n; ++i) {
+    parts[i] = {slots[i].buffer.data(), slots[i].buffer.size()};
+    headers[i] = {};
+    headers[i].msg_hdr.msg_iov = &parts[i];
+    headers[i].msg_hdr.msg_iovlen = 1;
+    headers[i].msg_hdr.msg_name = &slots[i].from.addr;
+    headers[i].msg_hdr.msg_namelen = sizeof slots[i].from.addr;
+  }
+  // Look first, wait only when nothing is queued: under load the poll would be a second system
+  // call per batch that finds what the first would have.
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int r = ::recvmmsg(fd_, headers, static_cast<unsigned>(n), MSG_DONTWAIT | MSG_TRUNC, nullptr);
+    if (r > 0) {
+      for (int i = 0; i < r; ++i) {
+        ReceivedDatagram& d = slots[static_cast<std::size_t>(i)];
+        // MSG_TRUNC: a truncated datagram's msg_len is its real length (MSG_TRUNC in msg_flags).
+        d.size = headers[i].msg_len;
+        d.from.len = headers[i].msg_hdr.msg_namelen;
+      }
+      return r;
+    }
+    if (r < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) return -1;
+    if (attempt == 1) return 0;
+    pollfd p{fd_, POLLIN, 0};
+    const int ready = ::poll(&p, 1, timeout_ms);
+    if (ready == 0) return 0;
+    if (ready < 0) return errno == EINTR ? 0 : -1;
+  }
+  return 0;
 }
 
 long UdpSocket::receive(std::span<std::byte> buffer, int timeout_ms, Endpoint* from) noexcept {

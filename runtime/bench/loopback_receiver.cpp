@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstring>
+#include <vector>
 
 #include "net/time_tag.h"
 #include "runtime/rt/thread_name.h"
@@ -34,25 +35,34 @@ void LoopbackReceiver::stop() noexcept {
 }
 
 void LoopbackReceiver::run() noexcept {
-  std::array<std::byte, 65536> buffer{};
+  // Up to kMaxBatch datagrams per system call: at hundreds of streams this thread would
+  // otherwise spend more on the calls (a poll and a recvfrom each) than on the datagrams.
+  constexpr std::size_t kSlotBytes = 2048;  // the bench's bundles are at most 1200 bytes
+  std::vector<std::byte> storage(net::UdpSocket::kMaxBatch * kSlotBytes);
+  std::array<net::ReceivedDatagram, net::UdpSocket::kMaxBatch> slots;
+  for (std::size_t i = 0; i < slots.size(); ++i)
+    slots[i].buffer = std::span<std::byte>(storage.data() + i * kSlotBytes, kSlotBytes);
   static constexpr char kBundle[8] = {'#', 'b', 'u', 'n', 'd', 'l', 'e', '\0'};
   for (;;) {
-    const long n = socket_.receive(buffer, 50);
+    const int n = socket_.receive_many(slots, 50);
     const std::int64_t now = rt::steady_now_ns();
     if (n == 0) {
       if (stopping_.load(std::memory_order_acquire)) return;  // idle and asked to stop: drained
       continue;
     }
-    if (n < 0 && n != -2) continue;
-    ++datagrams_;
-    if (n < 16 || std::memcmp(buffer.data(), kBundle, 8) != 0) {
-      ++malformed_;
-      continue;
+    if (n < 0) continue;
+    for (int k = 0; k < n; ++k) {
+      const net::ReceivedDatagram& d = slots[static_cast<std::size_t>(k)];
+      ++datagrams_;
+      if (d.size < 16 || d.size > d.buffer.size() || std::memcmp(d.buffer.data(), kBundle, 8) != 0) {
+        ++malformed_;
+        continue;
+      }
+      std::uint64_t ntp = 0;
+      for (std::size_t i = 8; i < 16; ++i) ntp = (ntp << 8) | static_cast<std::uint8_t>(d.buffer[i]);
+      const std::int64_t sent_arrival = net::TimeTag{ntp}.to_unix_ns();
+      latency_->record(now - sent_arrival);
     }
-    std::uint64_t ntp = 0;
-    for (int i = 8; i < 16; ++i) ntp = (ntp << 8) | static_cast<std::uint8_t>(buffer[static_cast<std::size_t>(i)]);
-    const std::int64_t sent_arrival = net::TimeTag{ntp}.to_unix_ns();
-    latency_->record(now - sent_arrival);
   }
 }
 

@@ -22,7 +22,12 @@ net::EncoderConfig encoder_config(const std::string& profile, double fps, double
 }  // namespace
 
 UdpBenchSink::UdpBenchSink(const net::Endpoint& to, const std::string& profile, double fps, double latency_ms)
-    : to_(to), socket_(net::UdpSocket::for_sending(to.family())), encoder_(encoder_config(profile, fps, latency_ms)) {
+    : to_(to),
+      socket_(net::UdpSocket::for_sending(to.family())),
+      batch_(socket_),
+      encoder_(encoder_config(profile, fps, latency_ms)) {
+  // A batch holds at most kMaxBatch datagrams, each frame has at least one.
+  unsent_arrivals_.reserve(net::UdpSocket::kMaxBatch);
   const int bytes = 4 << 20;
   ::setsockopt(socket_.fd(), SOL_SOCKET, SO_SNDBUF, &bytes, sizeof bytes);
 }
@@ -32,16 +37,21 @@ void UdpBenchSink::write(std::span<const Frame> frames) {
     ++frames_;
     engine_->record(f.emit_ns - f.audio_arrival_ns);
     if (encoder_.encode(f, net::TimeTag::from_unix_ns(f.audio_arrival_ns), *this) < 0) ++encode_errors_;
-    send_->record(rt::steady_now_ns() - f.audio_arrival_ns);
+    unsent_arrivals_.push_back(f.audio_arrival_ns);
   }
+  // Nothing more is ready: no frame waits for later ones.
+  batch_.send(counts_);
+  record_sent();
 }
 
 void UdpBenchSink::on_datagram(std::span<const std::byte> datagram) noexcept {
-  switch (socket_.send_to(datagram, to_)) {
-    case net::UdpSocket::SendResult::Sent: ++sent_; break;
-    case net::UdpSocket::SendResult::WouldBlock: ++would_block_; break;
-    case net::UdpSocket::SendResult::Error: ++errors_; break;
-  }
+  if (batch_.add(datagram, to_, counts_)) record_sent();
+}
+
+void UdpBenchSink::record_sent() noexcept {
+  const std::int64_t now = rt::steady_now_ns();
+  for (const std::int64_t arrival : unsent_arrivals_) send_->record(now - arrival);
+  unsent_arrivals_.clear();
 }
 
 }  // namespace jali::bench

@@ -121,3 +121,42 @@ TEST_CASE("a full queue drops frames and counts them instead of blocking the pro
   CHECK(st.frames_submitted + st.frames_dropped == kFrames);
   CHECK(st.frames_published == st.frames_submitted);
 }
+
+TEST_CASE("frames queued together leave in batches, every one of them, in order, counted once sent", "[publisher]") {
+  UdpSocket rx = UdpSocket::bound(parse_endpoint("127.0.0.1:0"));
+  REQUIRE(rx.set_receive_buffer(4 << 20));
+  PublisherConfig cfg;
+  cfg.queue_capacity = 1024;
+  cfg.destinations = destinations_from_options({rx.local_endpoint().to_string()}, {"native"}, {});
+  // Many streams due at once: 600 frames queued before the publisher thread can take them.
+  constexpr int kStreams = 6, kFramesEach = 100;
+  std::vector<MonitoredFrame> got;
+  StreamReport report;
+  {
+    Publisher pub(cfg);
+    for (int k = 0; k < kFramesEach; ++k)
+      for (int s = 0; s < kStreams; ++s)
+        REQUIRE(pub.submit(test::make_frame(static_cast<std::uint64_t>(k), static_cast<std::uint32_t>(s))));
+    // Whenever a frame is counted as published, its datagrams are counted as sent.
+    for (int polls = 0; polls < 2000; ++polls) {
+      const auto st = pub.stats();
+      CHECK(st.datagrams_sent >= st.frames_published);
+      if (st.frames_published == kStreams * kFramesEach) break;
+      std::this_thread::sleep_for(100us);
+    }
+    report = receive(rx, kStreams * kFramesEach, &got);
+    pub.stop();
+    const auto st = pub.stats();
+    CHECK(st.frames_published == kStreams * kFramesEach);
+    CHECK(st.datagrams_sent >= st.frames_published);
+    CHECK(st.datagrams_dropped == 0);
+    CHECK(st.send_errors == 0);
+  }
+  CHECK(report.frames == kStreams * kFramesEach);
+  CHECK(report.lost == 0);
+  REQUIRE(got.size() == kStreams * kFramesEach);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    CHECK(got[i].stream == i % kStreams);
+    CHECK(static_cast<std::size_t>(got[i].index) == i / kStreams);
+  }
+}
