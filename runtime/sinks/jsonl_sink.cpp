@@ -24,8 +24,9 @@ void append_frame_json(std::string& out, const Frame& f) {
     out += kVisemeNames[static_cast<std::size_t>(v)];
     appendf(out, "\":%.6f", f.visemes[static_cast<std::size_t>(v)]);
   }
-  appendf(out, "},\"audio_arrival_ns\":%" PRId64 ",\"emit_ns\":%" PRId64 "}", f.audio_arrival_ns,
-          f.emit_ns);
+  // Two calls: the three instants at 20 digits each would overflow appendf's buffer.
+  appendf(out, "},\"audio_arrival_ns\":%" PRId64 ",\"emit_ns\":%" PRId64, f.audio_arrival_ns, f.emit_ns);
+  appendf(out, ",\"present_ns\":%" PRId64 "}", f.present_ns);
 }
 
 JsonLinesSink::JsonLinesSink(const std::string& path) {

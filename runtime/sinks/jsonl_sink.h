@@ -1,8 +1,10 @@
 #pragma once
 // Frames as JSON lines, all streams in one file, one object per frame:
 //   {"stream":0,"frame":12,"t":0.200000,"ja":0.41,"li":0.5,"jaw":0.3,
-//    "visemes":{"Ah":0.0,...},"audio_arrival_ns":...,"emit_ns":...}
-// Viseme keys in table order. Committed atomically at close ("-" writes to stdout, unstaged).
+//    "visemes":{"Ah":0.0,...},"audio_arrival_ns":...,"emit_ns":...,"present_ns":...}
+// Viseme keys in table order; the three instants are Frame's (steady_clock ns, 0 = none):
+// present_ns is the one an OSC bundle's time tag is made from. Committed atomically at close
+// ("-" writes to stdout, unstaged). Fields: docs/engine.md, "Sinks".
 #include <memory>
 #include <string>
 

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -34,6 +35,7 @@ Frame make_frame(std::uint32_t stream, std::uint64_t index) {
   f.visemes[static_cast<std::size_t>(index % kVisemeCount)] = 0.75f;
   f.audio_arrival_ns = 1000 + static_cast<std::int64_t>(index);
   f.emit_ns = 2000 + static_cast<std::int64_t>(index);
+  f.present_ns = 3000 + static_cast<std::int64_t>(index);
   return f;
 }
 
@@ -241,7 +243,9 @@ TEST_CASE("JSON-lines sink writes one parseable object per frame with every fiel
   const auto path = dir / "f.jsonl";
   {
     JsonLinesSink sink(path.string());
-    std::vector<Frame> frames{make_frame(2, 0), make_frame(2, 1), make_frame(3, 0)};
+    std::vector<Frame> frames{make_frame(2, 0), make_frame(2, 1), make_frame(3, 0), make_frame(3, 1)};
+    // The widest instants (20 characters each) still make a whole line.
+    frames[3].audio_arrival_ns = frames[3].emit_ns = frames[3].present_ns = INT64_MIN;
     sink.write(frames);
     sink.close();
   }
@@ -249,7 +253,7 @@ TEST_CASE("JSON-lines sink writes one parseable object per frame with every fiel
   std::string line;
   std::vector<nlohmann::json> rows;
   while (std::getline(in, line)) rows.push_back(nlohmann::json::parse(line));
-  REQUIRE(rows.size() == 3);
+  REQUIRE(rows.size() == 4);
   const Frame f = make_frame(2, 1);
   CHECK(rows[1]["stream"] == 2);
   CHECK(rows[1]["frame"] == 1);
@@ -259,7 +263,9 @@ TEST_CASE("JSON-lines sink writes one parseable object per frame with every fiel
   CHECK(rows[1]["visemes"][std::string(kVisemeNames[1])].get<double>() == Approx(0.75));
   CHECK(rows[1]["audio_arrival_ns"] == f.audio_arrival_ns);
   CHECK(rows[1]["emit_ns"] == f.emit_ns);
+  CHECK(rows[1]["present_ns"] == f.present_ns);  // what the OSC time tag is made from
   CHECK(rows[2]["stream"] == 3);
+  CHECK(rows[3]["present_ns"] == INT64_MIN);
   std::filesystem::remove_all(dir);
 }
 
