@@ -4,22 +4,20 @@
 //
 // tsv: `# ...` header comments (source, down-mix, band, settings), then the column line
 // `t f0 intensity_db hf_intensity_db` (tab separated; t = frame centre in seconds, f0 = 0
-// when unvoiced; -300 = Praat's digital-silence floor). Written to a temporary file next to
-// OUT and renamed, so a failed run leaves nothing half-written.
+// when unvoiced; -300 = Praat's digital-silence floor). Written as every command writes its
+// output (jali::write_output): staged beside OUT and renamed, so a failed run leaves nothing
+// half-written.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 #include "analysis/analyse_clip.h"
 #include "runtime/audio_file.h"
+#include "runtime/export/output_file.h"
 #include "runtime/input_error.h"
 #include "tools/command.h"
 
@@ -29,29 +27,6 @@ std::string fixed(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
   return buf;
-}
-
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::filesystem::path target(path);
-  std::filesystem::path tmp = target;
-  tmp += ".tmp" + std::to_string(static_cast<long>(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw jali::InputError::at(path, 0, "cannot open for writing");
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::filesystem::remove(tmp);
-      throw jali::InputError::at(path, 0, "write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, target, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw jali::InputError::at(path, 0, "cannot replace the file: " + ec.message());
-  }
 }
 
 int analyze_main(int argc, char** argv) {
@@ -130,11 +105,7 @@ int analyze_main(int argc, char** argv) {
                         {"hf_intensity_db", f.hf_intensity_db}});
     out << j.dump(1) << '\n';
   }
-  if (out_path.empty() || out_path == "-") {
-    std::fwrite(out.str().data(), 1, out.str().size(), stdout);
-  } else {
-    write_atomically(out_path, out.str());
-  }
+  jali::write_output(out_path, out.str());
   return 0;
 }
 

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <sndfile.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -180,6 +181,34 @@ TEST_CASE("jali analyze errors name the file and leave the output untouched", "[
   }
   CHECK(run((d / "not_audio.wav").string() + " -o " + out.string(), d / "err") != 0);
   CHECK(slurp(out) == "previous content\n");
-  for (const auto& e : fs::directory_iterator(d)) CHECK(e.path().string().find(".tmp") == std::string::npos);
+  for (const auto& e : fs::directory_iterator(d)) CHECK(e.path().string().find(".partial") == std::string::npos);
+  fs::remove_all(d);
+}
+
+// analyze writes through jali::write_output, as render, stream and say do: the same staging,
+// the same one-line errors naming the file.
+TEST_CASE("jali analyze: an output it cannot write is one error line naming it, nothing left behind",
+          "[analysis][cli]") {
+  const fs::path d = scratch_dir();
+  const std::string audio = kCorpus + "espeak_bilabial.wav";
+  const fs::path nowhere = d / "no_such_dir" / "out.tsv";
+  const fs::path a_dir = d / "a_dir";  // a directory where the file should go
+  fs::create_directories(a_dir);
+  struct Case {
+    fs::path out;
+    std::string says;
+  };
+  for (const Case& c : {Case{nowhere, "cannot create the output file"},
+                        Case{a_dir, "cannot move the finished output into place"}}) {
+    CHECK(run(audio + " -o " + c.out.string(), d / "err") != 0);
+    const std::string err = slurp(d / "err");
+    INFO(err);
+    CHECK(err.find(c.out.string() + ": " + c.says) != std::string::npos);
+    CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+  }
+  CHECK(fs::is_directory(a_dir));
+  CHECK(fs::is_empty(a_dir));
+  for (const auto& e : fs::directory_iterator(d))
+    CHECK((e.path().filename() == "a_dir" || e.path().filename() == "err"));
   fs::remove_all(d);
 }
