@@ -54,7 +54,8 @@ jali_test_suite(runtime_tests runtime LABELS threaded LIBS jali_runtime PkgConfi
 jali_test_suite(speech_tests speech LABELS threaded LIBS jali_runtime)
 # The CLI tests: those that play into the JACK server, receive the CLI's frames on UDP ports or
 # run `jali bench` (SCHED_FIFO workers, a CPU held at SCHED_FIFO 99) are tagged
-# [devices_and_ports] and share the threaded suites' lock; the file-only ones run free.
+# [devices_and_ports] and share the threaded suites' lock (an OscReceiver fails a test case not
+# tagged so, tools/osc_receiver.h); the file-only ones run free.
 jali_test_suite(tools_tests tools LOCK_TAGGED LIBS jali_runtime nlohmann_json::nlohmann_json PkgConfig::SNDFILE)
 
 if(JALI_BUILD_BENCHMARKS)

@@ -9,7 +9,8 @@
 using jali::test::corpus;
 using jali::test::run_jali;
 
-TEST_CASE("jali stream --osc announces the stream's --fps and --latency", "[stream][osc][announce]") {
+TEST_CASE("jali stream --osc announces the stream's --fps and --latency",
+          "[stream][osc][announce][devices_and_ports]") {
   jali::test::OscReceiver receiver;
   const std::string base = corpus("espeak_bilabial");
   const auto r = run_jali("stream " + base + ".wav --phonemes " + base +

@@ -3,6 +3,11 @@
 // the argument values and time tags (liblo's oscdump prints neither the tag nor exact floats):
 // a UDP socket on a free loopback port, read on a thread of its own, decoded with our strict
 // decoder. Keeps every message with its bundle's time tag and the wall time it arrived.
+// A test that receives on a port takes the devices_and_ports lock (tests/CMakeLists.txt): its
+// test case must be tagged [devices_and_ports], and the receiver fails a test that is not.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -31,7 +36,9 @@ class OscReceiver {
   OscReceiver()
       : socket_(net::UdpSocket::bound(net::parse_endpoint("127.0.0.1:0"))),
         port_(socket_.local_endpoint().port()),
-        thread_([this] { run(); }) {}
+        thread_([this] { run(); }) {
+    require_port_lock();
+  }
   ~OscReceiver() {
     stop_.store(true);
     thread_.join();
@@ -66,6 +73,19 @@ class OscReceiver {
   }
 
  private:
+  // Without the tag, ctest runs the test beside the ones the lock keeps apart (`jali bench`
+  // holding a CPU at SCHED_FIFO 99, the JACK tests, other receivers), where the receiving thread
+  // can be starved and datagrams lost or late. A non-fatal failure: the constructor must not
+  // throw once the thread runs.
+  static void require_port_lock() {
+    const std::string name = Catch::getResultCapture().getCurrentTestName();
+    const auto& tests = Catch::getRegistryHub().getTestCaseRegistry().getAllTests();
+    const auto test = std::find_if(tests.begin(), tests.end(), [&](const auto& t) { return t.name == name; });
+    const bool tagged = test != tests.end() && std::find(test->lcaseTags.begin(), test->lcaseTags.end(),
+                                                         "devices_and_ports") != test->lcaseTags.end();
+    if (!tagged) FAIL_CHECK("test case \"" << name << "\" uses an OscReceiver: tag it [devices_and_ports]");
+  }
+
   struct Collector final : net::OscHandler {
     std::vector<ReceivedMessage>* out = nullptr;
     std::int64_t arrival = 0;

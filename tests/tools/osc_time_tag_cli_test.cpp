@@ -14,7 +14,8 @@
 using jali::test::corpus;
 using jali::test::run_jali;
 
-TEST_CASE("jali stream --realtime --osc: time tag = when the frame's sound was replayed", "[stream][osc][timetag]") {
+TEST_CASE("jali stream --realtime --osc: time tag = when the frame's sound was replayed",
+          "[stream][osc][timetag][devices_and_ports]") {
   jali::test::OscReceiver receiver;
   const double latency_ms = 100.0;
   const double duration = 1.849252;  // espeak_bilabial.wav

@@ -11,7 +11,8 @@
 using jali::test::corpus;
 using jali::test::run_jali;
 
-TEST_CASE("sink options: --profile or --map without --osc is an error, not ignored", "[osc][profile][errors]") {
+TEST_CASE("sink options: --profile or --map without --osc is an error, not ignored",
+          "[osc][profile][errors][devices_and_ports]") {
   const std::string base = corpus("espeak_bilabial");
   const std::string stream = "stream " + base + ".wav --phonemes " + base + ".TextGrid ";
   struct Case {
