@@ -10,6 +10,9 @@ namespace jali {
 struct Frame {
   std::uint64_t index = 0;     // k: the frame describes the face at t = k / fps
   std::uint32_t stream = 0;    // stream (voice / character) id
+  // The stream's look-ahead L when the frame was released, in µs (it changes with a live
+  // latency control); -1 = not stated (offline render, tests). Native OSC announces it.
+  std::int32_t latency_us = -1;
   MediaTime t;                 // media time of the frame
   float ja = 0.0f;             // JALI jaw field value, 0..1
   float li = 0.0f;             // JALI lip field value, 0..1

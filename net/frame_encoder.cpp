@@ -74,13 +74,13 @@ bool FrameEncoder::put(TimeTag tag, DatagramSink& sink, Write&& write) noexcept 
   return true;
 }
 
-bool FrameEncoder::encode_announce(TimeTag tag, DatagramSink& sink) noexcept {
+bool FrameEncoder::encode_announce(float latency_ms, TimeTag tag, DatagramSink& sink) noexcept {
   if (!open_bundle(tag)) return false;
   auto& w = writer_;
   const bool ok = put(tag, sink, [&] {
     return w.begin_message("/jali/announce", "isiff") && w.add_int32(kNativeProtocolVersion) &&
            w.add_string(kSourceName) && w.add_int32(kVisemeCount) && w.add_float32(config_.fps) &&
-           w.add_float32(config_.latency_ms) && w.end_message();
+           w.add_float32(latency_ms) && w.end_message();
   }) && put(tag, sink, [&] {
     if (!w.begin_message("/jali/names", kNameTypeTags)) return false;
     for (const auto name : kVisemeNames)
@@ -91,7 +91,14 @@ bool FrameEncoder::encode_announce(TimeTag tag, DatagramSink& sink) noexcept {
 }
 
 bool FrameEncoder::encode_native(const Frame& f, TimeTag tag, DatagramSink& sink) noexcept {
-  if (frames_ % config_.announce_every == 0 && !encode_announce(tag, sink)) return false;
+  // A look-ahead changed by a live control is announced with the first frame released under
+  // it: a receiver that delays its sound by the announced value would otherwise stay out of sync.
+  const bool restated = f.latency_us >= 0 && f.latency_us != announced_latency_us_;
+  if (restated) announced_latency_us_ = f.latency_us;
+  const float latency_ms =
+      announced_latency_us_ >= 0 ? static_cast<float>(announced_latency_us_ / 1000.0) : config_.latency_ms;
+  if ((restated || frames_ % config_.announce_every == 0) && !encode_announce(latency_ms, tag, sink))
+    return false;
   if (!open_bundle(tag)) return false;
   auto& w = writer_;
   const auto stream = static_cast<std::int32_t>(f.stream);

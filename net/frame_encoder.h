@@ -32,9 +32,11 @@ struct EncoderConfig {
   // Put /jali/seq ,i <n> first in every datagram. Always on for native; optional for the others
   // (VMC receivers ignore addresses they do not know, but strict ones may complain).
   bool sequence = false;
-  std::uint32_t announce_every = 60;  // native: /jali/announce + /jali/names every N frames
+  // Native: /jali/announce + /jali/names before every N-th frame, and before a frame whose
+  // stated look-ahead (Frame::latency_us) differs from the one last announced.
+  std::uint32_t announce_every = 60;
   float fps = 60.0f;                  // announced (native)
-  float latency_ms = 0.0f;            // announced (native)
+  float latency_ms = 0.0f;            // announced (native) while the frames state none
 };
 
 class DatagramSink {
@@ -65,7 +67,7 @@ class FrameEncoder {
   template <class Write>
   bool put(TimeTag tag, DatagramSink& sink, Write&& write) noexcept;
   bool encode_native(const Frame& frame, TimeTag tag, DatagramSink& sink) noexcept;
-  bool encode_announce(TimeTag tag, DatagramSink& sink) noexcept;
+  bool encode_announce(float latency_ms, TimeTag tag, DatagramSink& sink) noexcept;
   bool encode_mapped(const Frame& frame, TimeTag tag, DatagramSink& sink) noexcept;
 
   const ProfileSpec* profile_;
@@ -77,6 +79,7 @@ class FrameEncoder {
   OscWriter writer_;
   std::uint32_t seq_ = 0;
   std::uint64_t frames_ = 0;
+  std::int32_t announced_latency_us_ = -1;  // the last frame-stated look-ahead announced; -1 none
   int contents_ = 0;    // messages other than /jali/seq in the open bundle
   int datagrams_ = 0;   // sent for the current frame
 };

@@ -328,9 +328,13 @@ void Worker::emit(EngineStream& s) noexcept {
     std::uint64_t dropped = 0;
     std::int64_t max_latency = s.counters.latency_max_ns.load(std::memory_order_relaxed);
     std::int64_t sum_latency = 0;
+    // The look-ahead these frames were released with (a latency control may have just changed it).
+    const std::optional<double> lookahead = s.pipeline.latency();
+    const std::int32_t lookahead_us = lookahead ? static_cast<std::int32_t>(std::llround(*lookahead * 1e6)) : -1;
     for (std::size_t i = 0; i < n; ++i) {
       Frame& f = frame_scratch_[i];
       f.stream = s.input.id();
+      f.latency_us = lookahead_us;
       f.audio_arrival_ns = s.arrival_ns;
       f.emit_ns = now;
       // The wall time of t_k itself (the stream clock's least-delayed mapping), not of the
