@@ -78,8 +78,18 @@ TEST_CASE("cpu latency request: the kernel holds the limit while the request liv
 }
 
 TEST_CASE("cpu latency request: with 0 us held, idle CPUs do not halt", "[rt][cpu-latency]") {
-  if (geteuid() != 0 || rt::idle_halts_so_far() < 0) {
-    WARN("not root, or no cpuidle counters on this machine: not run");
+  if (rt::idle_halts_so_far() < 0) {
+    // Some VMs have no cpuidle driver: the figure then says "none" every time, never a count
+    // that would read as zero halts.
+    WARN("no cpuidle counters on this machine: checking that they are reported missing");
+    std::error_code ec;
+    CHECK_FALSE(std::filesystem::exists("/sys/devices/system/cpu/cpu0/cpuidle", ec));
+    CHECK(rt::idle_halts_so_far() == -1);
+    return;
+  }
+  if (geteuid() != 0) {
+    WARN("not root: the request cannot be granted, not run");
+    CHECK_FALSE(rt::CpuLatencyRequest(0).granted());
     return;
   }
   const rt::CpuLatencyRequest request(0);
