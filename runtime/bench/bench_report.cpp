@@ -46,7 +46,7 @@ nlohmann::json to_json(const BenchResult& r) {
   j["huge_page_heap"] = r.huge_page_heap;
   j["scheduling"] = r.scheduling;
   j["worker_load"] = {{"busy_seconds", r.worker_busy_seconds}, {"cpu_seconds", r.worker_cpu_seconds},
-                      {"passes", r.worker_passes}, {"helped_services", r.helped_services},
+                      {"passes", r.worker_passes}, {"services", r.worker_services}, {"helped_services", r.helped_services},
                       {"deferred_services", r.deferred_services},
                       {"cpu_ms_per_stream_second", r.audio_seconds > 0 ? 1e3 * r.worker_cpu_seconds / r.audio_seconds : 0.0}};
   j["cpu_holds"] = r.cpu_holds;
@@ -101,11 +101,12 @@ std::string format_table(const BenchResult& r) {
   o += s.realtime ? " (paced: not a throughput figure)\n"
                   : fmt("; %.1fx per CPU second (all threads)\n", r.cpu_realtime_factor);
   if (r.audio_seconds > 0)
-    o += fmt("  workers: CPU %.3f ms per stream-second, %.0f %% of it servicing streams; %.0f wake-ups; "
-             "%.0f services helped a held peer (%.0f put off)\n",
+    o += fmt("  workers: CPU %.3f ms per stream-second, %.0f %% of it servicing streams; %.0f wake-ups, "
+             "%.1f services per stream-second;",
              1e3 * r.worker_cpu_seconds / r.audio_seconds,
              r.worker_cpu_seconds > 0 ? 100.0 * r.worker_busy_seconds / r.worker_cpu_seconds : 0.0,
-             static_cast<double>(r.worker_passes), static_cast<double>(r.helped_services),
+             static_cast<double>(r.worker_passes), static_cast<double>(r.worker_services) / r.audio_seconds) +
+         fmt(" %.0f services helped a held peer (%.0f put off)\n", static_cast<double>(r.helped_services),
              static_cast<double>(r.deferred_services));
   o += fmt("  peak RSS %.1f MB; %.1f kB allocated per stream; heap in ", r.peak_rss_mb, r.memory_per_stream_kb) +
        (r.huge_page_heap ? "2 MB pages\n" : "4 kB pages\n");

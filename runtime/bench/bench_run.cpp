@@ -261,6 +261,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
     r.worker_busy_seconds += static_cast<double>(w.busy_ns) * 1e-9;
     r.worker_cpu_seconds += static_cast<double>(w.cpu_ns) * 1e-9;
     r.worker_passes += w.passes;
+    r.worker_services += w.services;
     r.helped_services += w.helped_services;
     r.deferred_services += w.deferred_services;
   }

@@ -96,6 +96,7 @@ struct BenchResult {
   double worker_busy_seconds = 0.0;
   double worker_cpu_seconds = 0.0;
   std::uint64_t worker_passes = 0;
+  std::uint64_t worker_services = 0;    // streams served (about one per frame, plus phonemes)
   std::uint64_t helped_services = 0;    // services of a peer's streams (work stealing)
   std::uint64_t deferred_services = 0;  // services put off while the stream was on a peer
   std::uint64_t cpu_holds = 0;          // --hold-cpu: holds made during the run

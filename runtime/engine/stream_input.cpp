@@ -11,8 +11,20 @@ StreamInput::StreamInput(std::uint32_t id, int sample_rate, rt::AudioRingConfig 
 bool StreamInput::push_audio(std::span<const float> mono, std::uint64_t first_sample,
                              std::int64_t arrival_ns) noexcept {
   const bool ok = ring_.try_push(mono, first_sample, arrival_ns);
-  if (ok) inbox_.mark(slot_);
-  return ok;
+  if (!ok) return false;
+  // A block that does not continue the last one moves the stream's clock (a gap is fed as
+  // silence, an overlap skipped), and so the release point the worker computed: it wakes it.
+  const bool continues = first_sample == next_first_sample_;
+  next_first_sample_ = first_sample + mono.size();
+  // Pairs with the worker's fence after it stores a new wake point (Worker::set_wake_point):
+  // either this load sees the new point or the worker sees this block, so none is overlooked.
+  std::atomic_thread_fence(std::memory_order_seq_cst);
+  // A producer that waits for consumption (file replay as fast as possible) may stop short of
+  // the wake point: it is answered every block.
+  if (!continues || ring_.pushed_frames() >= wake_at_frames_.load(std::memory_order_relaxed) ||
+      listener_.load(std::memory_order_relaxed) != nullptr)
+    inbox_.mark(slot_);
+  return true;
 }
 
 audio::BlockCallback StreamInput::block_callback() noexcept {
@@ -40,10 +52,16 @@ void StreamInput::end_of_input(std::int64_t now_ns) noexcept {
   inbox_.mark(slot_);
 }
 
-std::uint64_t StreamInput::in_flight_frames() const noexcept {
-  const std::uint64_t pushed = ring_.stats().pushed_frames;
+std::uint64_t StreamInput::unconsumed_frames() const noexcept {
+  const std::uint64_t pushed = ring_.pushed_frames();
   const std::uint64_t consumed = consumed_frames_.load(std::memory_order_acquire);
   return pushed > consumed ? pushed - consumed : 0;
+}
+
+std::uint64_t StreamInput::in_flight_frames() noexcept {
+  const std::uint64_t n = unconsumed_frames();
+  if (n > 0) inbox_.mark(slot_);
+  return n;
 }
 
 }  // namespace jali::engine

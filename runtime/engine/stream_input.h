@@ -4,6 +4,14 @@
 // Threads:
 //   push_audio  - the stream's single audio producer (device callback, file replay). Real-time
 //                 safe: one SPSC ring push and a doorbell ring; never allocates, locks or blocks.
+//                 The doorbell rings only when the worker has something to do with the audio:
+//                 when it reaches the worker's wake point (wake_at_frames: one block before the
+//                 sample that releases the stream's next frame), or breaks the stream's sample
+//                 sequence (a gap, an overlap, the first block). Blocks short of it wait in the
+//                 ring and are analysed together: the stream's state is brought into the caches
+//                 about twice per frame, not once per block, and the frame is as punctual.
+//                 A producer that waits for the worker (in_flight_frames, a consumption
+//                 listener) is answered at once instead.
 //                 A block that does not fit is dropped and counted; the gap it leaves in the
 //                 stream's sample indices advances media time (later phonemes keep their place).
 //   push_phoneme - any ingest thread (bounded queue; full = dropped and counted).
@@ -57,8 +65,11 @@ class StreamInput {
   // Audio producer, after its last block. `now_ns`: when it ended (steady_clock).
   void end_of_input(std::int64_t now_ns) noexcept;
 
-  // Any thread: samples pushed that the worker has not consumed yet.
-  std::uint64_t in_flight_frames() const noexcept;
+  // Any thread: samples pushed that the worker has not consumed yet. A caller is taken to be
+  // waiting for that to fall (a producer bounding how far ahead it runs, a test draining the
+  // stream), so when it is not 0 this also asks the worker to take them now instead of at the
+  // next wake point (one atomic OR; a doorbell ring only if the stream was not marked).
+  std::uint64_t in_flight_frames() noexcept;
   // Rung by the worker when it consumed some of this stream's audio and no more than
   // `low_water_frames` remain in flight (nullptr: none; default: after every consumption).
   void set_consumption_listener(Wakeup* listener,
@@ -83,7 +94,13 @@ class StreamInput {
   std::uint32_t slot_;  // in inbox_
   std::atomic<Wakeup*> listener_{nullptr};
   std::atomic<std::uint64_t> listener_low_water_{UINT64_MAX};
+  // Worker: in_flight_frames() without asking for a service.
+  std::uint64_t unconsumed_frames() const noexcept;
+
   std::atomic<std::uint64_t> consumed_frames_{0};  // worker-written
+  // Worker-written: ring the worker once the ring's pushed_frames reach this (0: every block).
+  std::atomic<std::uint64_t> wake_at_frames_{0};
+  std::uint64_t next_first_sample_ = UINT64_MAX;  // producer-private: where the next block starts
   std::atomic<bool> ended_{false};
   std::atomic<std::int64_t> end_ns_{0};
 };

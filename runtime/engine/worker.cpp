@@ -372,6 +372,7 @@ void Worker::emit(EngineStream& s) noexcept {
 
 void Worker::service(EngineStream& s) noexcept {
   if (s.finished) return;
+  ++load_.services;
   // Read the end flag before draining: every block pushed before end_of_input() is then
   // visible below, so "ended and the ring is empty" really means all audio was taken.
   const bool ended = s.input.ended_.load(std::memory_order_acquire);
@@ -381,7 +382,7 @@ void Worker::service(EngineStream& s) noexcept {
   // Take what was in flight when the service began (all of it once the input ended): a producer
   // refilling meanwhile cannot keep the worker on one stream; what it adds has marked the
   // stream again for the next pass.
-  const std::uint64_t budget = ended ? UINT64_MAX : s.input.in_flight_frames();
+  const std::uint64_t budget = ended ? UINT64_MAX : s.input.unconsumed_frames();
   Wakeup* const listener = s.input.listener_.load(std::memory_order_acquire);
   const std::uint64_t low_water = s.input.listener_low_water_.load(std::memory_order_relaxed);
   bool listener_rung = false;
@@ -401,15 +402,40 @@ void Worker::service(EngineStream& s) noexcept {
       feed_audio(s, std::span<const float>(audio_scratch_.data() + update.skip_frames,
                                            chunk.frames - update.skip_frames));
     s.input.consumed_frames_.fetch_add(chunk.frames, std::memory_order_release);
+    s.last_block_frames = chunk.block_frames;
     // A waiting producer hears once, when the stream is down to its low-water mark: it refills
     // while the rest is analysed, in one burst, not one wake-up (a system call each side) per block.
-    if (listener != nullptr && !listener_rung && s.input.in_flight_frames() <= low_water) {
+    if (listener != nullptr && !listener_rung && s.input.unconsumed_frames() <= low_water) {
       listener->ring();
       listener_rung = true;
     }
   }
-  if (ended) finish(s, s.input.end_ns_.load(std::memory_order_relaxed));
+  if (ended) {
+    finish(s, s.input.end_ns_.load(std::memory_order_relaxed));
+  } else {
+    set_wake_point(s);
+  }
   publish_counters(s);
+}
+
+// Tells the producer from which sample on the stream needs this worker again: one block before
+// the sample that releases its next frame. What comes before is only analysed and can wait to be
+// analysed together (feed_audio cuts at the same samples either way, so frames are
+// bit-identical). At most half the ring ahead, so a long look-ahead never lets the ring fill
+// unheard.
+void Worker::set_wake_point(EngineStream& s) noexcept {
+  const std::uint64_t release = frame_release_sample(s, s.frames_out);
+  const std::uint64_t need = release > s.fed_samples ? release - s.fed_samples : 1;
+  // Woken one block early: the blocks before are analysed then, off the frame's critical path,
+  // and the block that releases the frame finds only itself to analyse.
+  const std::uint64_t early = need > s.last_block_frames ? need - s.last_block_frames : 1;
+  const std::uint64_t ahead = std::min<std::uint64_t>(early, s.input.ring_.capacity_frames() / 2);
+  const std::uint64_t wake_at = s.input.consumed_frames_.load(std::memory_order_relaxed) + ahead;
+  s.input.wake_at_frames_.store(wake_at, std::memory_order_relaxed);
+  // Pairs with the producer's fence (StreamInput::push_audio): a block it pushed without ringing
+  // because it read the old wake point is seen here.
+  std::atomic_thread_fence(std::memory_order_seq_cst);
+  if (s.input.ring_.pushed_frames() >= wake_at) s.input.inbox_.mark(s.input.slot_);
 }
 
 // One doorbell per pass over the ready streams, not per frame: a sink thread that went to sleep

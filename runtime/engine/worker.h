@@ -85,6 +85,7 @@ struct EngineStream {
   std::uint64_t fed_samples = 0;   // audio + gap samples pushed into the pipeline
   std::uint64_t frames_out = 0;    // frames pulled from the pipeline so far (= next frame index)
   std::int64_t arrival_ns = 0;     // arrival of the audio being pushed
+  std::uint64_t last_block_frames = 0;  // the producer's latest block size (the wake point's margin)
   bool finished = false;
 
   // Who may service it: acquire to take the stream over, release when done, so the next worker
@@ -125,6 +126,7 @@ class Worker {
 
  private:
   void run() noexcept;
+  void set_wake_point(EngineStream& s) noexcept;
   // Services `s` if this worker may now (not busy elsewhere, its earlier frames taken by the
   // sinks); false if not (the caller marks it again).
   bool try_service(EngineStream& s) noexcept;

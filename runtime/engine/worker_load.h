@@ -11,6 +11,7 @@ struct WorkerLoad {
   std::int64_t busy_ns = 0;  // wall time inside service passes
   std::int64_t cpu_ns = 0;   // the thread's CPU time (CLOCK_THREAD_CPUTIME_ID at exit)
   std::uint64_t passes = 0;  // wake-ups that serviced something or stopped
+  std::uint64_t services = 0;  // streams served (own and helped): about one per frame, not per block
   std::uint64_t helped_services = 0;  // services of a peer's streams (work stealing)
   std::uint64_t deferred_services = 0;  // services put off: the stream was busy on the other worker
 };

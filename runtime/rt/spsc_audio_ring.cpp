@@ -78,7 +78,7 @@ AudioChunk SpscAudioRing::pop(std::span<float> out) noexcept {
   std::memcpy(out.data(), &samples_[at], first_part * sizeof(float));
   if (first_part < k) std::memcpy(out.data() + first_part, &samples_[0], (k - first_part) * sizeof(float));
 
-  AudioChunk chunk{k, h.first_sample + front_offset_, h.arrival_ns, k == left};
+  AudioChunk chunk{k, h.first_sample + front_offset_, h.arrival_ns, k == left, h.frames};
   // The header is released before the samples: a producer that sees the samples' room (read_pos_,
   // what readable_frames() reports) then also sees the header free, so a push that a room check
   // allowed is never refused for want of a header. (The other order let one slip through under

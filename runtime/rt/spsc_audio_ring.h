@@ -49,6 +49,7 @@ struct AudioChunk {
   std::uint64_t first_sample = 0;
   std::int64_t arrival_ns = 0;
   bool block_end = false;  // these samples end their block (the next chunk may follow a gap)
+  std::size_t block_frames = 0;  // the whole block's size, as pushed
 };
 
 // Counters written by the producer, readable from any thread (relaxed: statistics only).
@@ -82,6 +83,8 @@ class SpscAudioRing {
   std::size_t readable_frames() const noexcept;
 
   AudioRingStats stats() const noexcept;
+  // Any thread: samples pushed so far (the producer's own count, published before the push).
+  std::uint64_t pushed_frames() const noexcept { return pushed_frames_.load(std::memory_order_relaxed); }
 
  private:
   struct Header {

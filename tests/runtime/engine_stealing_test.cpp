@@ -25,12 +25,13 @@ struct StealingRun {
   rt::RealtimeCounters realtime;  // inside real-time scopes after the first frames
 };
 
-engine::StreamConfig stream_on(const Utterance& u, int worker, double ring_seconds) {
+// latency < 0: the model's horizon (the frames then equal the offline render).
+engine::StreamConfig stream_on(const Utterance& u, int worker, double ring_seconds, double latency = -1.0) {
   engine::StreamConfig sc;
   sc.pipeline.sample_rate = u.clip.sample_rate;
   sc.pipeline.fps = 60.0;
   sc.pipeline.stats = StatsMode::Running;
-  sc.pipeline.latency = VoicePipeline(sc.pipeline).horizon();
+  sc.pipeline.latency = latency < 0.0 ? VoicePipeline(sc.pipeline).horizon() : latency;
   sc.worker = worker;
   sc.ring_seconds = ring_seconds;
   return sc;
@@ -212,9 +213,13 @@ TEST_CASE("work stealing: a worker with only quiet streams is woken to help a st
   // producer that rings worker 1 once they have waited past the threshold. That takes a second
   // L block within one burst (the first starts the wait): bursts of 40 s of audio hold worker 0
   // for ~40 ms in a release build, ~7 of L's 5.3 ms blocks (12 s bursts, ~12 ms, sometimes
-  // fitted between two blocks and nobody was called).
+  // fitted between two blocks and nobody was called). L's look-ahead is 40 ms, so it has frames
+  // due during every burst (a stream is served when a frame is due: with the horizon's 1.02 s
+  // none of L's would be until the last burst); its frames must equal an undisturbed run's.
   const Utterance u = load_utterance("human_alsa_front_left");
-  const std::vector<Frame> offline = offline_frames(u);
+  RunOptions alone;
+  alone.latency = 0.04;
+  const std::vector<Frame> undisturbed = run_engine(u, alone).frames[0];
   for (const double steal_after : {0.0005, 0.0}) {
     INFO("steal after " << steal_after << " s");
     sinks::MemorySink sink;
@@ -224,7 +229,7 @@ TEST_CASE("work stealing: a worker with only quiet streams is woken to help a st
     // A ring for all of them: a sanitizer build is still on one burst when the next comes.
     const auto heavy = e.add_stream(stream_on(u, 0, kBursts * kBurstSeconds + 1.0));
     const auto quiet = e.add_stream(stream_on(u, 1, 1.0));
-    const auto light = e.add_stream(stream_on(u, 0, 20.0));
+    const auto light = e.add_stream(stream_on(u, 0, 20.0, alone.latency));
     const auto feeder = start_realtime(e, sink, {aligned_replay(e.input(light), u)});
     const double play_seconds = static_cast<double>(u.clip.samples.size()) / u.clip.sample_rate;
     std::uint64_t first = 0;
@@ -237,7 +242,7 @@ TEST_CASE("work stealing: a worker with only quiet streams is woken to help a st
     e.input(quiet).end_of_input(rt::steady_now_ns());
     REQUIRE(e.wait_finished(std::chrono::seconds(120)));
     e.stop();
-    check_frames(sink, e, light, offline);
+    check_frames(sink, e, light, undisturbed);
     CHECK(e.stats().streams[light].audio_blocks_dropped == 0);
     const auto loads = e.worker_loads();
     std::printf("quiet helper, stealing after %.1f ms: %llu services helped\n", steal_after * 1e3,

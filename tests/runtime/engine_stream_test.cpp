@@ -2,6 +2,7 @@
 // model horizon, gracefully worse (continuous, closer as L grows) with less; deterministic
 // whatever the block size, worker count and pacing.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdio>
 
 #include "engine_test_support.h"
@@ -138,6 +139,36 @@ TEST_CASE("real-time replay gives the same frames as as-fast-as-possible, with m
   std::printf("\nreal-time replay, %s: %llu frames, latency mean %.3f ms p99 %.3f ms max %.3f ms, %llu deadline misses\n",
               u.name.c_str(), static_cast<unsigned long long>(s.frames), s.latency_mean_ns * 1e-6,
               s.latency_p99_ns * 1e-6, s.latency_max_ns * 1e-6, static_cast<unsigned long long>(s.deadline_misses));
+}
+
+TEST_CASE("in real time a stream is served when a block releases a frame, not for every block, with the same frames",
+          "[engine][realtime-pacing]") {
+  // 256-sample blocks at 48 kHz and 60 fps: 3.1 blocks per frame. The blocks between two
+  // frames wait in the ring and are analysed together one block before the next frame is due;
+  // the block that releases it is analysed alone.
+  const Utterance u = load_utterance("human_alsa_front_left");
+  REQUIRE(u.clip.sample_rate == 48000);
+  RunOptions fast;
+  fast.latency = 0.04;
+  const EngineRun a = run_engine(u, fast);
+  RunOptions rt = fast;
+  rt.realtime = true;
+  const EngineRun b = run_engine(u, rt);
+  CHECK(max_abs_diff(a.frames[0], b.frames[0]) == 0.0);
+  const auto& s = b.stats.streams[0];
+  const double blocks = std::ceil(static_cast<double>(u.clip.samples.size()) / 256.0);
+  REQUIRE(b.loads.size() == 1);
+  const double services = static_cast<double>(b.loads[0].services);
+  std::printf("\nreal time, %s: %.0f blocks, %llu frames, %.0f services, %llu deadline misses\n", u.name.c_str(),
+              blocks, static_cast<unsigned long long>(s.frames), services,
+              static_cast<unsigned long long>(s.deadline_misses));
+  // Two services per frame, one per phoneme hand-over (it rings too) and a few for the start
+  // and the end; not one per block.
+  CHECK(services <= static_cast<double>(2 * s.frames + u.speech.phonemes.size()) + 8);
+  CHECK(services < 0.8 * blocks);
+  // Each frame still leaves with the block that released it.
+  for (const Frame& f : b.frames[0]) REQUIRE(f.emit_ns >= f.audio_arrival_ns);
+  CHECK(s.latency_p50_ns < 2'000'000);
 }
 
 TEST_CASE("real-time replay on a feeder tick, with real-time workers, gives the as-fast-as-possible frames",

@@ -90,6 +90,7 @@ struct EngineRun {
   engine::EngineStats stats;
   std::vector<sinks::StreamCheck> checks;
   std::string scheduling;  // the engine's and the feeder's
+  std::vector<engine::WorkerLoad> loads;
 };
 
 struct RunOptions {
@@ -143,6 +144,7 @@ inline EngineRun run_engine(const Utterance& u, const RunOptions& options) {
   EngineRun run;
   run.scheduling = e.scheduling() + "; feeder " + feeder.scheduling();
   run.stats = e.stats();
+  run.loads = e.worker_loads();
   for (int i = 0; i < options.streams; ++i) {
     run.frames.push_back(sink.frames(static_cast<std::uint32_t>(i)));
     run.checks.push_back(sink.check(static_cast<std::uint32_t>(i)));

@@ -107,7 +107,9 @@ TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema
   CHECK(explained <= j["deadline_misses"].get<std::uint64_t>());
   CHECK(p["engine_misses"].get<std::uint64_t>() + explained == j["deadline_misses"].get<std::uint64_t>());
   // Where the worker's time went: servicing is part of its CPU time (both measured by the
-  // worker itself); in real time every block arrives by itself, so it woke at least once a frame.
+  // worker itself). In real time a frame leaves with the block that released it, which woke the
+  // worker: at least one wake-up per frame but for the look-ahead's frames (40 ms, 3 frames at
+  // 60 fps), released together at the end of input. One stream: a pass serves it once at most.
   const json& w = j["worker_load"];
   REQUIRE(w.is_object());
   const double busy = w["busy_seconds"].get<double>();
@@ -115,7 +117,9 @@ TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema
   CHECK(busy > 0.0);
   CHECK(cpu > 0.0);
   CHECK(cpu < j["wall_seconds"].get<double>());
-  CHECK(w["passes"].get<std::uint64_t>() >= frames);
+  CHECK(w["passes"].get<std::uint64_t>() + 3 >= frames);
+  CHECK(w["services"].get<std::uint64_t>() + 3 >= frames);
+  CHECK(w["services"].get<std::uint64_t>() <= w["passes"].get<std::uint64_t>() + 1);  // + the stop
   CHECK(w["cpu_ms_per_stream_second"].get<double>() == Approx(1e3 * cpu / j["audio_seconds"].get<double>()));
   // Work stealing: one stream on one worker has no peer to help or be helped by.
   CHECK(w["helped_services"] == 0);
