@@ -2,7 +2,8 @@
 // A worker's inbox: which of its streams have new input, and the doorbell that wakes it.
 //
 // Producers (audio threads, phoneme/control ingest, end of input) call mark(slot) after handing
-// over their data; the worker then services only the streams marked since its last pass instead
+// over data the worker must act on (an audio block only at the stream's wake point,
+// StreamInput::push_audio); the worker then services only the streams marked since its last pass instead
 // of scanning every stream it owns. One bit per stream: marking a stream that is already marked
 // costs one atomic OR and no wake-up, so a burst of pushes to one stream (or to many streams on
 // one worker) wakes the worker once.

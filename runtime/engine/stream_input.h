@@ -40,7 +40,7 @@ namespace jali::engine {
 class StreamInput {
  public:
   // Control thread (the engine makes these). `worker_inbox` is the owning worker's inbox; this
-  // stream takes a slot in it, marked after every hand-over.
+  // stream takes a slot in it, marked after every hand-over the worker must act on (see push_audio).
   StreamInput(std::uint32_t id, int sample_rate, rt::AudioRingConfig ring, std::size_t phoneme_capacity,
               std::size_t control_capacity, ReadyStreams& worker_inbox);
   StreamInput(const StreamInput&) = delete;
