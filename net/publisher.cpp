@@ -33,15 +33,14 @@ struct Publisher::Impl {
   struct Destination {
     Endpoint endpoint;
     FrameEncoder encoder;
-    UdpSocket* socket;
+    DatagramBatch* batch;  // of the socket for its address family
   };
   // The sink the encoders write into: gathers each datagram into its socket's batch.
   struct Sender final : DatagramSink {
     Impl* impl = nullptr;
     Destination* dest = nullptr;
     void on_datagram(std::span<const std::byte> d) noexcept override {
-      DatagramBatch& batch = dest->socket == &impl->v6 ? impl->v6_batch : impl->v4_batch;
-      batch.add(d, dest->endpoint, impl->send_counts);
+      dest->batch->add(d, dest->endpoint, impl->send_counts);
     }
   };
 
@@ -69,9 +68,11 @@ struct Publisher::Impl {
 Publisher::Publisher(PublisherConfig config) : impl_(std::make_unique<Impl>(config.queue_capacity)) {
   impl_->destinations.reserve(config.destinations.size());
   for (auto& d : config.destinations) {
-    UdpSocket& s = d.endpoint.family() == AF_INET6 ? impl_->v6 : impl_->v4;
+    const bool v6 = d.endpoint.family() == AF_INET6;
+    UdpSocket& s = v6 ? impl_->v6 : impl_->v4;
     if (!s.valid()) s = UdpSocket::for_sending(d.endpoint.family());
-    impl_->destinations.push_back({d.endpoint, FrameEncoder(std::move(d.encoder)), &s});
+    impl_->destinations.push_back(
+        {d.endpoint, FrameEncoder(std::move(d.encoder)), v6 ? &impl_->v6_batch : &impl_->v4_batch});
   }
   // One offset for the publisher's lifetime, so time tags never jump when the wall clock is
   // adjusted mid-stream (they stay evenly spaced like the frames).
