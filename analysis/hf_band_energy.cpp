@@ -32,7 +32,6 @@ HfBandEnergy::HfBandEnergy(double sample_rate, int length, int taper, double low
     window[static_cast<std::size_t>(i)] = static_cast<float>(w);
   }
   window_ = SharedTable<float>(std::move(window));
-  frame_.assign(static_cast<std::size_t>(nfft_), 0.0f);
   std::vector<float> gain(static_cast<std::size_t>(nfft_ / 2 + 1));
   for (int k = 0; k <= nfft_ / 2; ++k) {
     const double f = k * sample_rate / nfft_;
@@ -47,12 +46,12 @@ HfBandEnergy::HfBandEnergy(double sample_rate, int length, int taper, double low
   last_bin_ = nfft_ / 2;
   while (last_bin_ >= first_bin_ && gain_[static_cast<std::size_t>(last_bin_)] == 0.0f) --last_bin_;
   fft_ = RealFft(nfft_);
-  power_.assign(gain_.size(), 0.0f);
 }
 
 void HfBandEnergy::share_tables(TableInterner& tables) {
   window_ = tables.intern(window_);
   gain_ = tables.intern(gain_);
+  fft_.share_tables(tables);
 }
 
 namespace {
@@ -86,17 +85,20 @@ JALI_WIDE_VECTOR_CLONES void apply_taper(const float* __restrict x, const float*
 double HfBandEnergy::energy(std::span<const float> x) noexcept {
   const std::size_t n = window_.size(), t = static_cast<std::size_t>(taper_);
   if (all_zero(x.data(), n)) return 0.0;  // digital silence (stop closures, padding): no FFT needed
-  // The window is 1 between the tapers: only the tapers need multiplying.
-  apply_taper(x.data(), window_.data(), frame_.data(), t);
-  std::copy(x.begin() + static_cast<std::ptrdiff_t>(t), x.begin() + static_cast<std::ptrdiff_t>(n - t),
-            frame_.begin() + static_cast<std::ptrdiff_t>(t));
-  apply_taper(x.data() + (n - t), window_.data() + (n - t), frame_.data() + (n - t), t);
   // Only the bins where the band mask is non-zero contribute.
   if (last_bin_ < first_bin_) return 0.0;
-  fft_.power_spectrum(frame_, power_, first_bin_, last_bin_);
+  // Scratch on the stack, which stays in the cache from one stream to the next (n is at most
+  // RealFft::kMaxSize).
+  alignas(32) float frame[RealFft::kMaxSize];
+  alignas(32) float power[RealFft::kMaxSize / 2 + 1];
+  // The window is 1 between the tapers: only the tapers need multiplying.
+  apply_taper(x.data(), window_.data(), frame, t);
+  std::copy(x.begin() + static_cast<std::ptrdiff_t>(t), x.begin() + static_cast<std::ptrdiff_t>(n - t), frame + t);
+  apply_taper(x.data() + (n - t), window_.data() + (n - t), frame + (n - t), t);
+  fft_.power_spectrum(std::span<const float>(frame, n), std::span<float>(power, n / 2 + 1), first_bin_, last_bin_);
   double e = 0.0;
   for (int k = first_bin_; k <= last_bin_; ++k)
-    e += static_cast<double>(gain_[static_cast<std::size_t>(k)]) * power_[static_cast<std::size_t>(k)];
+    e += static_cast<double>(gain_[static_cast<std::size_t>(k)]) * power[k];
   return e;
 }
 

@@ -41,8 +41,6 @@ class HfBandEnergy {
   int nfft_ = 0, taper_ = 0;
   int first_bin_ = 0, last_bin_ = -1;         // the bins with a non-zero band mask
   SharedTable<float> window_, gain_;  // gain_: squared band mask per bin, x Parseval weight
-  std::vector<float> frame_;
-  std::vector<float> power_;                  // |spectrum|^2 of the band's bins
   RealFft fft_;
 };
 

@@ -165,15 +165,14 @@ PitchCandidateAnalyzer::PitchCandidateAnalyzer(double rate_hz, double floor_hz, 
   for (std::size_t i = 0; i < window_r.size(); ++i) inverse[i] = window_r[i] > 0.0 ? 1.0 / window_r[i] : 0.0;
   inverse_window_r_ = SharedTable<double>(std::move(inverse));
 
-  frame_.assign(static_cast<std::size_t>(nfft_), 0.0f);
   r_.assign(static_cast<std::size_t>(2 * brent_ixmax_ + 1), 0.0);
   fft_ = RealFft(nfft_);
-  power_.assign(static_cast<std::size_t>(nfft_ / 2 + 1), 0.0f);
 }
 
 void PitchCandidateAnalyzer::share_tables(TableInterner& tables) {
   window_ = tables.intern(window_);
   inverse_window_r_ = tables.intern(inverse_window_r_);
+  fft_.share_tables(tables);
 }
 
 std::int64_t PitchCandidateAnalyzer::first_sample(double t) const noexcept {
@@ -188,9 +187,14 @@ void PitchCandidateAnalyzer::analyse(std::span<const float> x, PitchCandidates& 
   const int p0 = std::max(0, halfnsamp_window_ - halfnsamp_period_);
   const int p1 = std::min(nsamp_window_ - 1, halfnsamp_window_ + halfnsamp_period_ - 1);
   double mean = 0.0, local_peak = 0.0, raw_peak = 0.0;
+  // Scratch on the stack, which stays in the cache from one stream to the next (nfft_ is at
+  // most RealFft::kMaxSize).
+  alignas(32) float frame[RealFft::kMaxSize];
+  alignas(32) float power[RealFft::kMaxSize / 2 + 1];
+  const std::span<float> frame_span(frame, static_cast<std::size_t>(nfft_));
   prepare_frame(x.data(), E - nsamp_period_, E + nsamp_period_, first, window_.data(), nsamp_window_, p0, p1,
-                frame_.data(), mean, local_peak, raw_peak);
-  std::fill(frame_.begin() + nsamp_window_, frame_.end(), 0.0f);
+                frame, mean, local_peak, raw_peak);
+  std::fill(frame + nsamp_window_, frame + nfft_, 0.0f);
   out.local_peak = local_peak;
   out.raw_peak = raw_peak;
   out.count = 1;
@@ -200,13 +204,14 @@ void PitchCandidateAnalyzer::analyse(std::span<const float> x, PitchCandidates& 
   if (local_peak == 0.0) return;  // absolute silence is always voiceless
 
   // Autocorrelation = inverse FFT of the power spectrum.
-  fft_.power_spectrum(frame_, power_);
-  fft_.inverse_real_even(power_, frame_);
-  const double ac0 = frame_[0];
+  const std::span<float> power_span(power, static_cast<std::size_t>(nfft_ / 2 + 1));
+  fft_.power_spectrum(frame_span, power_span);
+  fft_.inverse_real_even(power_span, frame_span);
+  const double ac0 = frame[0];
   if (!(ac0 > 0.0)) return;
   const int B = brent_ixmax_;
   const double inverse_ac0 = 1.0 / ac0;
-  normalise_lags(frame_.data(), inverse_ac0, inverse_window_r_.data(), B, r_.data());
+  normalise_lags(frame, inverse_ac0, inverse_window_r_.data(), B, r_.data());
   auto r = [&](int lag) { return r_[static_cast<std::size_t>(B + lag)]; };
   const std::span<const double> rs(r_);
 

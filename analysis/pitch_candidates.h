@@ -64,9 +64,7 @@ class PitchCandidateAnalyzer {
   int maximum_lag_ = 0, brent_ixmax_ = 0, nfft_ = 0, extent_ = 0;
   SharedTable<float> window_;            // Hanning, nsamp_window_
   SharedTable<double> inverse_window_r_; // 1 / normalised autocorrelation of the window, lags 0..nsamp_window
-  std::vector<float> frame_;     // nfft_
   std::vector<double> r_;        // lags -brent_ixmax .. +brent_ixmax, index lag + brent_ixmax
-  std::vector<float> power_;     // |spectrum|^2, nfft_ / 2 + 1 bins
   RealFft fft_;
 };
 

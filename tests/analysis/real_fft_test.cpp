@@ -5,12 +5,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 #include <random>
 #include <stdexcept>
 #include <vector>
 
 #include "analysis/real_fft.h"
+
+#include <kiss_fftr.h>
 
 namespace {
 
@@ -28,6 +31,23 @@ std::vector<double> direct_power(const std::vector<float>& x) {
   }
   return p;
 }
+
+// Hands back the first table it was given with the same bytes (runtime/analysis_tables.h does
+// the same for the process, behind a lock).
+class FirstEqualTable final : public jali::analysis::TableInterner {
+ public:
+  jali::analysis::SharedTable<float> intern(const jali::analysis::SharedTable<float>& t) override {
+    for (const auto& kept : floats_)
+      if (kept.size() == t.size() && std::memcmp(kept.data(), t.data(), t.size() * sizeof(float)) == 0) return kept;
+    floats_.push_back(t);
+    return t;
+  }
+  jali::analysis::SharedTable<double> intern(const jali::analysis::SharedTable<double>& t) override { return t; }
+  std::size_t kept() const { return floats_.size(); }
+
+ private:
+  std::vector<jali::analysis::SharedTable<float>> floats_;
+};
 
 }  // namespace
 
@@ -83,7 +103,58 @@ TEST_CASE("RealFft power spectrum of a bin range writes only that range", "[anal
   }
 }
 
+// RealFft runs KissFFT's complex transform and does the real split itself, so that its setups
+// can be shared. Its values agree with kiss_fftr's to float rounding (the library is built with
+// -ffast-math, so its own rounding order is the compiler's), and sharing the setups changes no bit.
+TEST_CASE("RealFft agrees with kiss_fftr and gives the same bits whether its setups are shared or not", "[analysis][fft]") {
+  std::mt19937 rng(11);
+  std::normal_distribution<float> noise;
+  for (const int n : {8, 12, 20, 24, 96, 256, 384, 512, 768, 1024, 2048, 4096}) {
+    std::vector<float> x(static_cast<std::size_t>(n));
+    for (float& v : x) v = noise(rng);
+    const int m = n / 2;
+    kiss_fftr_cfg forward = kiss_fftr_alloc(n, 0, nullptr, nullptr), inverse = kiss_fftr_alloc(n, 1, nullptr, nullptr);
+    REQUIRE(forward != nullptr);
+    REQUIRE(inverse != nullptr);
+    std::vector<kiss_fft_cpx> bins(static_cast<std::size_t>(m + 1));
+    kiss_fftr(forward, x.data(), bins.data());
+    std::vector<float> kiss_power(static_cast<std::size_t>(m + 1));
+    for (int k = 0; k <= m; ++k) {
+      const kiss_fft_cpx b = bins[static_cast<std::size_t>(k)];
+      kiss_power[static_cast<std::size_t>(k)] = b.r * b.r + b.i * b.i;
+    }
+    for (int k = 0; k <= m; ++k) bins[static_cast<std::size_t>(k)] = {kiss_power[static_cast<std::size_t>(k)], 0.0f};
+    std::vector<float> kiss_r(static_cast<std::size_t>(n));
+    kiss_fftri(inverse, bins.data(), kiss_r.data());
+    kiss_fftr_free(forward);
+    kiss_fftr_free(inverse);
+    const float peak = *std::max_element(kiss_power.begin(), kiss_power.end());
+
+    jali::analysis::RealFft own(n), shared(n), other(n);
+    FirstEqualTable tables;
+    shared.share_tables(tables);
+    other.share_tables(tables);
+    CHECK(tables.kept() == 4);  // two setups and two twiddle tables, the second RealFft's found equal
+    std::vector<float> own_power(static_cast<std::size_t>(m + 1)), own_r(static_cast<std::size_t>(n));
+    own.power_spectrum(x, own_power);
+    own.inverse_real_even(own_power, own_r);
+    INFO("n = " << n);
+    for (int k = 0; k <= m; ++k)
+      CHECK(std::fabs(own_power[static_cast<std::size_t>(k)] - kiss_power[static_cast<std::size_t>(k)]) <= 1e-6f * peak);
+    for (int t = 0; t < n; ++t)
+      CHECK(std::fabs(own_r[static_cast<std::size_t>(t)] - kiss_r[static_cast<std::size_t>(t)]) <= 1e-6f * kiss_r[0]);
+    for (const jali::analysis::RealFft* fft : {&shared, &other}) {
+      std::vector<float> power(static_cast<std::size_t>(m + 1), -1.0f), r(static_cast<std::size_t>(n), -1.0f);
+      fft->power_spectrum(x, power);
+      fft->inverse_real_even(own_power, r);
+      CHECK(std::memcmp(power.data(), own_power.data(), power.size() * sizeof(float)) == 0);
+      CHECK(std::memcmp(r.data(), own_r.data(), r.size() * sizeof(float)) == 0);
+    }
+  }
+}
+
 TEST_CASE("RealFft rejects odd and empty sizes", "[analysis][fft]") {
+  CHECK_THROWS_AS(jali::analysis::RealFft(8192), std::invalid_argument);  // beyond its stack scratch
   CHECK_THROWS_AS(jali::analysis::RealFft(7), std::invalid_argument);
   CHECK_THROWS_AS(jali::analysis::RealFft(0), std::invalid_argument);
   CHECK_THROWS_AS(jali::analysis::RealFft(-4), std::invalid_argument);
