@@ -48,7 +48,10 @@ bool CoarticulationSolver::assign_state(const CoarticulationSolver& other) noexc
   if (events_.size() != other.events_.size() || out_.size() != other.out_.size() ||
       cout_.size() != other.cout_.size())
     return false;
-  std::copy(other.events_.begin(), other.events_.end(), events_.begin());
+  // Only the events the solver can still read (first_live_event() on): a few dozen of the
+  // ring's max_pending, copied for every preview rebuild.
+  for (std::uint32_t i = other.first_live_event(); i < other.count_; ++i)
+    events_[i % events_.size()] = other.events_[i % events_.size()];
   count_ = other.count_;
   resolved_ = other.resolved_;
   finished_ = other.finished_;
@@ -89,8 +92,7 @@ CoarticulationSolver::PushResult CoarticulationSolver::push(const PhonemeEvent& 
       return PushResult::Overlapping;
     }
   }
-  const std::uint32_t keep_from = resolved_ > kMaxSearch + 1 ? resolved_ - kMaxSearch - 1 : 0;
-  if (count_ - keep_from >= events_.size() || count_ == std::numeric_limits<std::uint32_t>::max()) {
+  if (count_ - first_live_event() >= events_.size() || count_ == std::numeric_limits<std::uint32_t>::max()) {
     ++counters_.full;
     return PushResult::Full;
   }

@@ -84,6 +84,9 @@ class CoarticulationSolver {
   };
 
   const PhonemeEvent& ev(std::uint32_t i) const { return events_[i % events_.size()]; }
+  // The oldest event still read: resolving event i looks back up to kMaxSearch events (and one
+  // more for its predecessor), so older ones may be overwritten.
+  std::uint32_t first_live_event() const noexcept { return resolved_ > kMaxSearch + 1 ? resolved_ - kMaxSearch - 1 : 0; }
   bool has(std::uint32_t i) const { return i < count_; }
   bool pause(std::uint32_t i) const;
   bool word_break(std::uint32_t a, std::uint32_t b) const;  // between adjacent events a, a+1

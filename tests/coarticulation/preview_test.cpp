@@ -80,3 +80,34 @@ TEST_CASE("preview: final frames and the finished stream are the same with and w
   CHECK(provisional > 10);
   CHECK(compared >= 18);  // at least the 0.3 s sampled after finish()
 }
+
+TEST_CASE("preview: after the event ring has wrapped many times it still shows what a finish() would") {
+  // max_pending 32: the ring holds 46 events, so 400 events wrap it eight times. The preview
+  // copies only the events the solver can still read; a fresh coarticulator given every event
+  // so far and then finished is what it must show.
+  const std::vector<PhonemeEvent> events = random_speech(17, 120);
+  REQUIRE(events.size() > 300);
+  const auto& table = VisemeTable::defaults();
+  constexpr std::size_t kPending = 32;
+  StreamingCoarticulator preview(ModelParams{}, table, kPending, 256, true);
+  std::size_t provisional = 0;
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    REQUIRE(preview.push(events[i]) == CoarticulationSolver::PushResult::Accepted);
+    if (i % 7 != 0) continue;  // every 7th event: the reference costs a whole replay
+    const MediaTime t{0.5 * (events[i].start.seconds + events[i].end.seconds)};
+    Frame shown;
+    if (preview.sample(t, 0.4f, 0.6f, shown)) continue;
+    ++provisional;
+    // Room for every pulse: the reference samples nothing until the end, so it prunes none.
+    StreamingCoarticulator reference(ModelParams{}, table, kPending, 4096, false);
+    for (std::size_t j = 0; j <= i; ++j) reference.push(events[j]);
+    reference.finish();
+    Frame want;
+    REQUIRE(reference.sample(t, 0.4f, 0.6f, want));
+    INFO("event " << i << " at " << t.seconds << " s");
+    for (int v = 0; v < kVisemeCount; ++v)
+      CHECK(shown.visemes[static_cast<std::size_t>(v)] == Approx(want.visemes[static_cast<std::size_t>(v)]).margin(1e-6));
+    CHECK(shown.jaw == Approx(want.jaw).margin(1e-6));
+  }
+  CHECK(provisional > 20);
+}
