@@ -35,6 +35,7 @@ CoarticulationSolver::CoarticulationSolver(const ModelParams& params, const Vise
 }
 
 void CoarticulationSolver::reset() noexcept {
+  settled_known_ = false;
   count_ = 0;
   resolved_ = 0;
   finished_ = false;
@@ -45,6 +46,7 @@ void CoarticulationSolver::reset() noexcept {
 }
 
 bool CoarticulationSolver::assign_state(const CoarticulationSolver& other) noexcept {
+  settled_known_ = false;
   if (events_.size() != other.events_.size() || out_.size() != other.out_.size() ||
       cout_.size() != other.cout_.size())
     return false;
@@ -74,6 +76,7 @@ bool CoarticulationSolver::assign_state(const CoarticulationSolver& other) noexc
 }
 
 CoarticulationSolver::PushResult CoarticulationSolver::push(const PhonemeEvent& e) noexcept {
+  settled_known_ = false;
   const bool valid = static_cast<int>(e.phoneme) < kPhonemeCount &&
                      static_cast<int>(e.stress) <= 2 && std::isfinite(e.start.seconds) &&
                      std::isfinite(e.end.seconds) && e.end >= e.start && !finished_;
@@ -104,6 +107,7 @@ CoarticulationSolver::PushResult CoarticulationSolver::push(const PhonemeEvent& 
 }
 
 void CoarticulationSolver::finish() noexcept {
+  settled_known_ = false;
   finished_ = true;
   advance();
 }
@@ -396,6 +400,7 @@ void CoarticulationSolver::emit(const Constraint& c) noexcept {
 }
 
 std::size_t CoarticulationSolver::drain(std::span<Articulation> out) noexcept {
+  settled_known_ = false;
   std::size_t n = 0;
   while (n < out.size() && out_size_ > 0) {
     out[n++] = out_[out_head_];
@@ -407,6 +412,7 @@ std::size_t CoarticulationSolver::drain(std::span<Articulation> out) noexcept {
 }
 
 std::size_t CoarticulationSolver::drain_constraints(std::span<Constraint> out) noexcept {
+  settled_known_ = false;
   std::size_t n = 0;
   while (n < out.size() && cout_size_ > 0) {
     out[n++] = cout_[cout_head_];
@@ -417,7 +423,17 @@ std::size_t CoarticulationSolver::drain_constraints(std::span<Constraint> out) n
   return n;
 }
 
+// Asked for every frame, but it changes only when an event arrives or output is drained: kept
+// until then, so a frame does not read every run and queued entry of a cold solver again.
 MediaTime CoarticulationSolver::settled_until() const noexcept {
+  if (!settled_known_) {
+    settled_ = compute_settled_until();
+    settled_known_ = true;
+  }
+  return settled_;
+}
+
+MediaTime CoarticulationSolver::compute_settled_until() const noexcept {
   double s = std::numeric_limits<double>::infinity();
   for (const Run& r : runs_)
     if (r.open) s = std::min(s, r.a.start.seconds - r.a.onset);

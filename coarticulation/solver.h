@@ -95,6 +95,7 @@ class CoarticulationSolver {
   bool lip_target_ok(std::uint32_t i, std::uint32_t j) const;
   Search lip_target(std::uint32_t i, std::uint32_t& target) const;
 
+  MediaTime compute_settled_until() const noexcept;
   void advance() noexcept;
   bool resolve(std::uint32_t i) noexcept;
   void insert(const Articulation& seg) noexcept;
@@ -123,6 +124,9 @@ class CoarticulationSolver {
   std::size_t cout_head_ = 0, cout_size_ = 0;
 
   Counters counters_;
+  // settled_until(), until the next call that can change it (every non-const public one).
+  mutable MediaTime settled_{};
+  mutable bool settled_known_ = false;
 };
 
 }  // namespace jali
