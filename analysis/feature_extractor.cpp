@@ -74,7 +74,8 @@ FeatureExtractor::FeatureExtractor(const FeatureConfig& config) : config_(config
     pitch_.share_tables(tables);
     hf_.share_tables(tables);
   }
-  input_ = analysis::SampleRing<float>(2 * in_need + 1024);
+  // Every view of the input (a window, a sub-frame, the decimator's taps) is at most in_need long.
+  input_ = analysis::SampleRing<float>(2 * in_need + 1024, in_need);
   pitch_signal_ = analysis::SampleRing<float>(
       2 * (static_cast<std::size_t>(pitch_.span()) + in_need / static_cast<std::size_t>(D)) + 256);
   hf_energy_ = analysis::SampleRing<double>(2 * (in_need / static_cast<std::size_t>(H) + 4) + 16);
