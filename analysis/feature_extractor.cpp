@@ -80,7 +80,7 @@ FeatureExtractor::FeatureExtractor(const FeatureConfig& config) : config_(config
       2 * (static_cast<std::size_t>(pitch_.span()) + in_need / static_cast<std::size_t>(D)) + 256);
   hf_energy_ = analysis::SampleRing<double>(2 * (in_need / static_cast<std::size_t>(H) + 4) + 16);
   pending_.resize(static_cast<std::size_t>(config_.pitch_lookahead_frames) + 2);
-  for (Pending& p : pending_) p.autocorrelation.assign(pitch_.autocorrelation().size(), 0.0);
+  for (Pending& p : pending_) p.autocorrelation.assign(pitch_.autocorrelation_size(), 0.0);
 
   const double intensity_need = (intensity_.window().half() + 1) / fs_;
   const double pitch_need = (pitch_.span() / 2 + 1) / summary_.pitch_rate_hz +
@@ -224,12 +224,10 @@ void FeatureExtractor::compute_frame(std::int64_t k, bool at_end) noexcept {
   // Pitch candidates, then the path.
   const std::int64_t first = pitch_.first_sample(t);
   analysis::PitchCandidates& c = p.candidates;
+  // The autocorrelation goes straight to the frame's slot, kept for refining the candidate
+  // the path picks (when it picks one of several).
   pitch_.analyse(pitch_signal_.view(first, static_cast<std::size_t>(pitch_.span())), c,
-                 config_.refine_all_pitch_candidates);
-  if (!c.refined && c.count > 1) {
-    const auto r = pitch_.autocorrelation();
-    std::copy(r.begin(), r.end(), p.autocorrelation.begin());
-  }
+                 config_.refine_all_pitch_candidates, p.autocorrelation);
   running_peak_ = std::max(running_peak_, c.raw_peak);
   const double peak = config_.pitch_global_peak > 0.0 ? config_.pitch_global_peak : running_peak_;
   summary_.pitch_peak = peak;

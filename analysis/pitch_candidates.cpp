@@ -181,7 +181,8 @@ std::int64_t PitchCandidateAnalyzer::first_sample(double t) const noexcept {
   return left0 + 1 - extent_;
 }
 
-void PitchCandidateAnalyzer::analyse(std::span<const float> x, PitchCandidates& out, bool refine_all) noexcept {
+void PitchCandidateAnalyzer::analyse(std::span<const float> x, PitchCandidates& out, bool refine_all,
+                                     std::span<double> r_out) noexcept {
   const int E = extent_;
   const int first = E - halfnsamp_window_;
   const int p0 = std::max(0, halfnsamp_window_ - halfnsamp_period_);
@@ -211,9 +212,9 @@ void PitchCandidateAnalyzer::analyse(std::span<const float> x, PitchCandidates& 
   if (!(ac0 > 0.0)) return;
   const int B = brent_ixmax_;
   const double inverse_ac0 = 1.0 / ac0;
-  normalise_lags(frame, inverse_ac0, inverse_window_r_.data(), B, r_.data());
-  auto r = [&](int lag) { return r_[static_cast<std::size_t>(B + lag)]; };
-  const std::span<const double> rs(r_);
+  normalise_lags(frame, inverse_ac0, inverse_window_r_.data(), B, r_out.data());
+  auto r = [&](int lag) { return r_out[static_cast<std::size_t>(B + lag)]; };
+  const std::span<const double> rs(r_out);
 
   // Candidates: maxima of r above half the voicing threshold; when full, a new maximum
   // replaces the weakest (with a bonus for high frequencies, the octave cost).

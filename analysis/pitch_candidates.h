@@ -42,9 +42,17 @@ class PitchCandidateAnalyzer {
   // autocorrelation) on every candidate, as Praat does; otherwise candidates keep their
   // first-pass estimates (parabolic lag, sinc-30 strength) and the caller refines only
   // the candidate the path chose with refine(), using the frame's autocorrelation().
-  void analyse(std::span<const float> samples, PitchCandidates& out, bool refine_all) noexcept;
-  // The normalised autocorrelation of the last analysed frame, lags -B..B (index lag + B).
+  void analyse(std::span<const float> samples, PitchCandidates& out, bool refine_all) noexcept {
+    analyse(samples, out, refine_all, r_);
+  }
+  // The same, with the frame's normalised autocorrelation written to r (autocorrelation_size()
+  // values) instead of autocorrelation(): a caller that keeps it for refine() writes it once.
+  // May be left unwritten for a frame that ends with a single candidate (e.g. silence).
+  void analyse(std::span<const float> samples, PitchCandidates& out, bool refine_all, std::span<double> r) noexcept;
+  // The normalised autocorrelation of the last frame analysed without an r of the caller's,
+  // lags -B..B (index lag + B).
   std::span<const double> autocorrelation() const noexcept { return r_; }
+  std::size_t autocorrelation_size() const noexcept { return r_.size(); }
   int autocorrelation_lags() const noexcept { return brent_ixmax_; }
   // Second pass for candidate i of `c`, given that frame's autocorrelation r.
   void refine(std::span<const double> r, PitchCandidates& c, int i) const noexcept;
