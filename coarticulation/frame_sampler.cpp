@@ -7,18 +7,18 @@ namespace jali {
 
 FrameSampler::FrameSampler(const ModelParams& params, const VisemeTable& table,
                            std::size_t pulses_per_channel)
-    : params_(params), table_(table) {
+    : params_(params), table_(table), per_channel_(pulses_per_channel),
+      pool_(static_cast<std::size_t>(kChannelCount) * pulses_per_channel) {
   params_.validate();
-  for (auto& c : channels_) c.pulses.resize(pulses_per_channel);
 }
 
 void FrameSampler::put(int channel, const Pulse& p) noexcept {
-  Channel& c = channels_[static_cast<std::size_t>(channel)];
-  if (c.size == c.pulses.size()) {
+  std::uint32_t& size = sizes_[static_cast<std::size_t>(channel)];
+  if (size == per_channel_) {
     ++dropped_;
     return;
   }
-  c.pulses[c.size++] = p;
+  pulses_of(channel)[size++] = p;
 }
 
 void FrameSampler::add(const Articulation& a) noexcept {
@@ -32,14 +32,15 @@ void FrameSampler::add(const Constraint& c) noexcept {
 void FrameSampler::sample(MediaTime t, float ja, float li, Frame& out) noexcept {
   const double x = t.seconds;
   for (int ch = 0; ch < kChannelCount; ++ch) {
-    Channel& c = channels_[static_cast<std::size_t>(ch)];
+    std::uint32_t& size = sizes_[static_cast<std::size_t>(ch)];
+    Pulse* pulses = pulses_of(ch);
     // Release pulses that ended: sampling times never go back. Order is kept (stable), so the
     // deciding pulse on ties is the same as offline.
-    std::size_t w = 0;
-    for (std::size_t r = 0; r < c.size; ++r)
-      if (c.pulses[r].t3 > x) c.pulses[w++] = c.pulses[r];
-    c.size = w;
-    const double v = channel_value(std::span<const Pulse>(c.pulses.data(), c.size), x);
+    std::uint32_t w = 0;
+    for (std::uint32_t r = 0; r < size; ++r)
+      if (pulses[r].t3 > x) pulses[w++] = pulses[r];
+    size = w;
+    const double v = channel_value(std::span<const Pulse>(pulses, size), x);
     if (ch == kJawChannel)
       out.jaw = static_cast<float>(ja * v);
     else
@@ -51,23 +52,23 @@ void FrameSampler::sample(MediaTime t, float ja, float li, Frame& out) noexcept 
 }
 
 void FrameSampler::reset() noexcept {
-  for (auto& c : channels_) c.size = 0;
+  sizes_.fill(0);
   dropped_ = 0;
 }
 
 void FrameSampler::assign_pulses(const FrameSampler& other) noexcept {
-  for (std::size_t ch = 0; ch < channels_.size(); ++ch) {
-    Channel& c = channels_[ch];
-    const Channel& o = other.channels_[ch];
-    c.size = std::min(o.size, c.pulses.size());
-    dropped_ += o.size - c.size;
-    std::copy(o.pulses.begin(), o.pulses.begin() + static_cast<std::ptrdiff_t>(c.size), c.pulses.begin());
+  for (int ch = 0; ch < kChannelCount; ++ch) {
+    const std::uint32_t held = other.sizes_[static_cast<std::size_t>(ch)];
+    const auto kept = static_cast<std::uint32_t>(std::min<std::size_t>(held, per_channel_));
+    sizes_[static_cast<std::size_t>(ch)] = kept;
+    dropped_ += held - kept;
+    std::copy_n(other.pulses_of(ch), kept, pulses_of(ch));
   }
 }
 
 std::size_t FrameSampler::active() const noexcept {
   std::size_t n = 0;
-  for (const auto& c : channels_) n += c.size;
+  for (const std::uint32_t held : sizes_) n += held;
   return n;
 }
 

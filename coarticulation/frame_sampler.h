@@ -40,15 +40,19 @@ class FrameSampler {
   std::size_t active() const noexcept;  // pulses held now
 
  private:
-  struct Channel {
-    std::vector<Pulse> pulses;  // capacity fixed at construction
-    std::size_t size = 0;
-  };
   void put(int channel, const Pulse& p) noexcept;
+  Pulse* pulses_of(int channel) noexcept { return pool_.data() + static_cast<std::size_t>(channel) * per_channel_; }
+  const Pulse* pulses_of(int channel) const noexcept {
+    return pool_.data() + static_cast<std::size_t>(channel) * per_channel_;
+  }
 
   ModelParams params_;
   VisemeTable table_;
-  std::array<Channel, kChannelCount> channels_;
+  // Every frame reads each channel's count: the counts sit together (two cache lines), and one
+  // pool holds the pulses, channel ch's at [ch * per_channel_, ch * per_channel_ + sizes_[ch]).
+  std::array<std::uint32_t, kChannelCount> sizes_{};
+  std::size_t per_channel_ = 0;
+  std::vector<Pulse> pool_;  // sized at construction
   std::uint64_t dropped_ = 0;
 };
 
