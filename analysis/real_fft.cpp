@@ -78,8 +78,8 @@ void RealFft::share_tables(TableInterner& tables) {
 // their m-point DFT Z, and separates the real signal's spectrum X from it:
 //   X_k     = (Z_k + conj Z_{m-k}) / 2 + w_k (Z_k - conj Z_{m-k}) / 2,
 //   X_{m-k} = conj of the same with the signs of the w_k term swapped,
-// each term computed as kiss_fftr computes it. Where k = m - k (k = m/2), kiss_fftr's second
-// assignment is the one that stays, so it is the one used here.
+// in kiss_fftr's steps. Where k = m - k (k = m/2) its second assignment is the one that stays,
+// so that is the one used here.
 void RealFft::power_spectrum(std::span<const float> x, std::span<float> power, int first, int last) const noexcept {
   const int m = n_ / 2;
   if (last < 0 || last > m) last = m;

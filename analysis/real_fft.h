@@ -1,7 +1,8 @@
 #pragma once
 // The real-input FFT behind the analysis's two spectra (pitch autocorrelation, high-band
-// energy): KissFFT's complex transform of n/2 points, split into the real transform the way
-// kiss_fftr does it, operation for operation, so the values are kiss_fftr's to the bit
+// energy): KissFFT's complex transform of n/2 points, split into the real transform by
+// kiss_fftr's steps. The values agree with kiss_fftr's to float rounding, not to the bit:
+// Debian builds KissFFT with -ffast-math, so its own rounding order is the compiler's
 // (tests/analysis/real_fft_test.cpp).
 //
 // Why not kiss_fftr itself: its setup holds the scratch buffer every call writes, so each
