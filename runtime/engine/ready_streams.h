@@ -15,7 +15,8 @@
 //
 // Threads: add_slot() and set_helpers() on the control thread before any mark(); mark() from any
 // thread (never allocates, locks or blocks: one fetch_or, plus a semaphore post only when the
-// worker sleeps, and while marks are pending a clock read);
+// worker sleeps, and while marks are pending a clock read, unless the caller passes the time it
+// already has: an audio block's arrival stamp);
 // wait() on the owning worker only; take() on the owner or on a worker helping it (work
 // stealing: each marked slot goes to exactly one of them, whichever exchanges its word first).
 //
@@ -63,15 +64,19 @@ class ReadyStreams {
   }
 
   // Any thread.
-  void mark(std::uint32_t slot) noexcept {
-    if (set_bit(slot)) bell_.ring();
-    if (!helpers_.empty()) call_helpers_if_stuck();
+  void mark(std::uint32_t slot) noexcept { mark(slot, 0); }
+  // As mark(), with the steady-clock time now (0: read it here if needed). A producer that
+  // stamped its data just before saves the clock reads: on a VM's kvm-clock each one costs a few
+  // hundred ns, and the as-fast-as-possible replay marks every block.
+  void mark(std::uint32_t slot, std::int64_t now_ns) noexcept {
+    if (set_bit(slot, now_ns)) bell_.ring();
+    if (!helpers_.empty()) call_helpers_if_stuck(now_ns);
   }
   // The owner, for a slot it could not serve this pass (a helper was serving it, or the sinks had
   // not yet taken the helper's frames of it): marked again
   // without ringing, so the owner does not spin on its own doorbell; it retries on a short timed
   // wait instead (Worker::run).
-  void remark(std::uint32_t slot) noexcept { set_bit(slot); }
+  void remark(std::uint32_t slot) noexcept { set_bit(slot, 0); }
   // Any thread: wakes the worker without marking a stream (stop).
   void ring() noexcept { bell_.ring(); }
 
@@ -102,12 +107,13 @@ class ReadyStreams {
  private:
   // True if the bit was clear (the caller rings). The first mark after a take notes the time:
   // one clock read per owner pass at most, not one per mark.
-  bool set_bit(std::uint32_t slot) noexcept {
+  bool set_bit(std::uint32_t slot, std::int64_t now_ns) noexcept {
     const std::uint64_t bit = std::uint64_t{1} << (slot % 64);
     if ((bits_[slot / 64].fetch_or(bit, std::memory_order_acq_rel) & bit) != 0) return false;
     if (pending_since_ns_.load(std::memory_order_relaxed) == 0) {
       std::int64_t none = 0;
-      pending_since_ns_.compare_exchange_strong(none, rt::steady_now_ns(), std::memory_order_relaxed);
+      pending_since_ns_.compare_exchange_strong(none, now_ns != 0 ? now_ns : rt::steady_now_ns(),
+                                                std::memory_order_relaxed);
     }
     return true;
   }
@@ -115,9 +121,10 @@ class ReadyStreams {
   // The owner has left marks waiting past the threshold: wake the helpers, which may be asleep
   // with nothing of their own to do. A clock read only while something is pending; a ring of a
   // helper that is awake is one atomic increment.
-  void call_helpers_if_stuck() noexcept {
+  void call_helpers_if_stuck(std::int64_t now_ns) noexcept {
     const std::int64_t since = pending_since_ns_.load(std::memory_order_relaxed);
-    if (since == 0 || rt::steady_now_ns() - since < stuck_after_ns_) return;
+    if (since == 0) return;
+    if ((now_ns != 0 ? now_ns : rt::steady_now_ns()) - since < stuck_after_ns_) return;
     for (ReadyStreams* helper : helpers_) helper->ring();
   }
 

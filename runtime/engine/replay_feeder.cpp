@@ -159,9 +159,20 @@ void ReplayFeeder::run_as_fast_as_possible() noexcept {
     bool progressed = false;
     for (Cursor& c : cursors_) {
       if (c.ended) continue;
-      if (c.stream.input->in_flight_frames() + config_.block_frames > ahead_limit(c)) continue;
+      // Refill the stream up to its limit in one visit, with one clock read: the workers drain
+      // it to half before ringing, so a visit pushes many blocks. One visit per block (a clock
+      // read and a look at the worker's consumption count each) cost the feeder a quarter of
+      // the process in --max.
+      const std::uint64_t limit = ahead_limit(c);
+      std::uint64_t in_flight = c.stream.input->unconsumed_frames();  // the pushes marked it
+      if (in_flight + config_.block_frames > limit) continue;
       progressed = true;
-      if (!push_block(c, rt::steady_now_ns())) --open;
+      const std::int64_t now = rt::steady_now_ns();
+      for (; in_flight + config_.block_frames <= limit; in_flight += config_.block_frames)
+        if (!push_block(c, now)) {
+          --open;
+          break;
+        }
     }
     // Every open stream is far enough ahead: sleep until a worker consumes something. The
     // timeout only guards against a consumption that happened between the check and here.

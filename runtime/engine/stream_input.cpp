@@ -23,7 +23,7 @@ bool StreamInput::push_audio(std::span<const float> mono, std::uint64_t first_sa
   // the wake point: it is answered every block.
   if (!continues || ring_.pushed_frames() >= wake_at_frames_.load(std::memory_order_relaxed) ||
       listener_.load(std::memory_order_relaxed) != nullptr)
-    inbox_.mark(slot_);
+    inbox_.mark(slot_, arrival_ns);  // the producer stamped arrival with the clock just now
   return true;
 }
 

@@ -70,6 +70,9 @@ class StreamInput {
   // stream), so when it is not 0 this also asks the worker to take them now instead of at the
   // next wake point (one atomic OR; a doorbell ring only if the stream was not marked).
   std::uint64_t in_flight_frames() noexcept;
+  // Any thread: in_flight_frames() without asking for a service. For a producer with a
+  // consumption listener: each of its blocks already asked (push_audio).
+  std::uint64_t unconsumed_frames() const noexcept;
   // Rung by the worker when it consumed some of this stream's audio and no more than
   // `low_water_frames` remain in flight (nullptr: none; default: after every consumption).
   void set_consumption_listener(Wakeup* listener,
@@ -94,8 +97,6 @@ class StreamInput {
   std::uint32_t slot_;  // in inbox_
   std::atomic<Wakeup*> listener_{nullptr};
   std::atomic<std::uint64_t> listener_low_water_{UINT64_MAX};
-  // Worker: in_flight_frames() without asking for a service.
-  std::uint64_t unconsumed_frames() const noexcept;
 
   std::atomic<std::uint64_t> consumed_frames_{0};  // worker-written
   // Worker-written: ring the worker once the ring's pushed_frames reach this (0: every block).

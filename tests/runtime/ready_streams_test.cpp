@@ -155,6 +155,22 @@ TEST_CASE("ready streams: marks that wait past the threshold ring the helpers, f
   CHECK_FALSE(helper.wait_for(std::chrono::microseconds(0)));
 }
 
+TEST_CASE("ready streams: a mark given the time uses it instead of reading the clock", "[engine][ready]") {
+  ReadyStreams owner, helper;
+  for (int i = 0; i < 2; ++i) owner.add_slot();
+  owner.set_helpers({&helper}, 2'000'000);  // 2 ms
+  constexpr std::int64_t t0 = 5'000'000'000;  // any steady-clock value
+  owner.mark(0, t0);
+  CHECK(owner.pending_since_ns() == t0);
+  owner.mark(1, t0 + 1'999'999);  // waited just under the threshold: the owner's turn
+  CHECK_FALSE(helper.wait_for(std::chrono::microseconds(0)));
+  owner.mark(1, t0 + 2'000'000);  // waited the threshold: the helper is called
+  CHECK(helper.wait_for(std::chrono::microseconds(0)));
+  CHECK(owner.pending_since_ns() == t0);  // still the first mark's time
+  CHECK(taken(owner) == std::vector<std::uint32_t>{0, 1});
+  CHECK(owner.pending_since_ns() == 0);
+}
+
 TEST_CASE("ready streams: an owner and a helper taking at once get each mark exactly once", "[engine][ready]") {
   constexpr int kSlots = 200, kRounds = 2000;
   ReadyStreams r;
