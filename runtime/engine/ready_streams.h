@@ -8,10 +8,12 @@
 // costs one atomic OR and no wake-up, so a burst of pushes to one stream (or to many streams on
 // one worker) wakes the worker once.
 //
-// Ordering: mark() is a release RMW on the stream's word; take() clears words with an acquire
-// exchange. Whatever a producer wrote before mark() is visible to the worker when it services the
-// slot. A mark landing after take() cleared its word sets the bit anew and rings again, so no
-// input is ever left unserviced.
+// Ordering: mark() is a release RMW on the stream's word; take() claims each marked slot by
+// clearing its bit with an acquire RMW just before serving it. Whatever a producer wrote before
+// mark() is visible to the worker when it services the slot. A mark landing after its bit was
+// cleared sets it anew and rings again, so no input is ever left unserviced. Claiming slot by
+// slot, not a word of 64 at a time, keeps the marks a worker has not reached yet visible: if the
+// host takes its CPU in the middle of a pass, a helper can still take them.
 //
 // Threads: add_slot() and set_helpers() on the control thread before any mark(); mark() from any
 // thread (never allocates, locks or blocks: one fetch_or, plus a semaphore post only when the
@@ -84,17 +86,19 @@ class ReadyStreams {
   void wait() noexcept { bell_.wait(); }
   // Worker: as wait(), giving up after `timeout`. True if rung.
   bool wait_for(std::chrono::microseconds timeout) noexcept { return bell_.wait_for(timeout); }
-  // Worker: calls fn(slot) for every slot marked since the last take, in slot order, clearing
-  // the marks first (a stream marked again while fn runs is taken by the next pass).
+  // Worker: calls fn(slot) for every slot marked when the pass reached its word, in slot order,
+  // clearing each mark just before its fn (a stream marked again while fn runs is taken by the
+  // next pass). An owner and a helper taking at once each get a slot's mark exactly once.
   template <typename Fn>
   void take(Fn&& fn) noexcept {
     pending_since_ns_.store(0, std::memory_order_relaxed);
     for (std::size_t w = 0; w < words_; ++w) {
-      if (bits_[w].load(std::memory_order_relaxed) == 0) continue;
-      std::uint64_t marked = bits_[w].exchange(0, std::memory_order_acq_rel);
+      std::uint64_t marked = bits_[w].load(std::memory_order_relaxed);
       while (marked != 0) {
         const int b = std::countr_zero(marked);
         marked &= marked - 1;
+        const std::uint64_t bit = std::uint64_t{1} << b;
+        if ((bits_[w].fetch_and(~bit, std::memory_order_acq_rel) & bit) == 0) continue;  // a helper has it
         fn(static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(b)));
       }
     }

@@ -201,3 +201,28 @@ TEST_CASE("ready streams: an owner and a helper taking at once get each mark exa
   helper.join();
   for (int i = 0; i < kSlots; ++i) CHECK(seen[static_cast<std::size_t>(i)].load() == marked[static_cast<std::size_t>(i)]);
 }
+
+TEST_CASE("ready streams: marks an owner has not reached in its pass stay takeable by a helper", "[engine][ready]") {
+  // The owner stops inside its first service (the host took its CPU): the other marks of the
+  // same word must not be hidden in its pass, or nobody can serve them until it resumes.
+  ReadyStreams r;
+  for (int i = 0; i < 64; ++i) r.add_slot();
+  for (std::uint32_t slot : {3u, 7u, 40u, 63u}) r.mark(slot);
+  std::atomic<bool> owner_holding{false}, release{false};
+  std::vector<std::uint32_t> owner_took;
+  std::thread owner([&] {
+    r.take([&](std::uint32_t slot) {
+      owner_took.push_back(slot);
+      if (owner_took.size() == 1) {
+        owner_holding = true;
+        while (!release.load()) std::this_thread::yield();
+      }
+    });
+  });
+  while (!owner_holding.load()) std::this_thread::yield();
+  const std::vector<std::uint32_t> helper_took = taken(r);
+  release = true;
+  owner.join();
+  CHECK(owner_took == std::vector<std::uint32_t>{3});
+  CHECK(helper_took == std::vector<std::uint32_t>{7, 40, 63});
+}
