@@ -81,6 +81,10 @@ std::vector<std::uint64_t> release_samples(const BenchMaterial& m, double lag_se
 
 // --max: audio the feeder may queue per stream ahead of its worker (the ring holds 1 s).
 constexpr double kMaxModeAheadSeconds = 0.25;
+// --max: the receiver reads its socket every millisecond, as a client on a timer would, instead
+// of being woken for every batch the sink sends (thousands of wake-ups a second on the cores the
+// workers need; its latency figure is not the point of --max).
+constexpr std::chrono::microseconds kMaxModeReceiverPeriod{1000};
 
 void validate(const BenchSettings& s) {
   if (s.streams < 1) throw InputError("--streams must be >= 1");
@@ -176,7 +180,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   r.material = m.source;
   r.compute_us = Percentiles::of(compute, 1e3);
 
-  LoopbackReceiver receiver;
+  LoopbackReceiver receiver(s.realtime ? std::chrono::microseconds{0} : kMaxModeReceiverPeriod);
   auto sink = std::make_unique<UdpBenchSink>(receiver.endpoint(), s.profile, s.fps, s.latency_ms);
   const double heap_before = heap_in_use_kb();
   engine::EngineConfig ec;

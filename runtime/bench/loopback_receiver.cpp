@@ -3,7 +3,9 @@
 #include <sys/socket.h>
 
 #include <array>
+#include <chrono>
 #include <cstring>
+#include <thread>
 #include <vector>
 
 #include "net/time_tag.h"
@@ -12,7 +14,7 @@
 
 namespace jali::bench {
 
-LoopbackReceiver::LoopbackReceiver() {
+LoopbackReceiver::LoopbackReceiver(std::chrono::microseconds read_every) : read_every_(read_every) {
   socket_ = net::UdpSocket::bound(net::parse_endpoint("127.0.0.1:0", -1, "bench receiver"));
   // Hundreds of streams at 60 fps are tens of thousands of datagrams a second: a large receive
   // buffer keeps scheduling hiccups of this thread from turning into loss (the kernel may cap
@@ -43,11 +45,15 @@ void LoopbackReceiver::run() noexcept {
   for (std::size_t i = 0; i < slots.size(); ++i)
     slots[i].buffer = std::span<std::byte>(storage.data() + i * kSlotBytes, kSlotBytes);
   static constexpr char kBundle[8] = {'#', 'b', 'u', 'n', 'd', 'l', 'e', '\0'};
+  const bool on_timer = read_every_.count() > 0;
   for (;;) {
-    const int n = socket_.receive_many(slots, 50);
+    // Asked to stop, it waits in the kernel either way: what is still in flight arrives.
+    const bool stopping = stopping_.load(std::memory_order_acquire);
+    const int n = socket_.receive_many(slots, on_timer && !stopping ? 0 : 50);
     const std::int64_t now = rt::steady_now_ns();
     if (n == 0) {
-      if (stopping_.load(std::memory_order_acquire)) return;  // idle and asked to stop: drained
+      if (stopping) return;  // idle and asked to stop: drained
+      if (on_timer) std::this_thread::sleep_for(read_every_);
       continue;
     }
     if (n < 0) continue;

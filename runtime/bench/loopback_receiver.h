@@ -7,6 +7,7 @@
 // Threads: construct, port(), stop() and the accessors after stop() on the control thread; the
 // receive loop runs on the receiver's thread. Throws jali::InputError if the socket cannot open.
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <thread>
@@ -18,7 +19,12 @@ namespace jali::bench {
 
 class LoopbackReceiver {
  public:
-  LoopbackReceiver();  // binds 127.0.0.1 on a free port and starts the thread
+  // Binds 127.0.0.1 on a free port and starts the thread. `read_every` 0: the thread sleeps in
+  // the kernel until a datagram comes (each arrival wakes it: the receiver latency is exact).
+  // > 0: once the socket is drained it sleeps that long before reading again, as a client that
+  // reads its socket on a timer does; many streams then cost one wake per period instead of one
+  // per datagram batch, and the latency includes up to that period.
+  explicit LoopbackReceiver(std::chrono::microseconds read_every = std::chrono::microseconds{0});
   ~LoopbackReceiver();  // stop()
   LoopbackReceiver(const LoopbackReceiver&) = delete;
   LoopbackReceiver& operator=(const LoopbackReceiver&) = delete;
@@ -40,6 +46,7 @@ class LoopbackReceiver {
   std::unique_ptr<HdrHistogram> latency_ = std::make_unique<HdrHistogram>();
   std::uint64_t datagrams_ = 0;
   std::uint64_t malformed_ = 0;
+  std::chrono::microseconds read_every_;
   std::atomic<bool> stopping_{false};
   std::thread thread_;
 };
