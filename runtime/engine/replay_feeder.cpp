@@ -44,12 +44,12 @@ ReplayFeeder::ReplayFeeder(std::vector<ReplayStream> streams, ReplayConfig confi
     cursors_.push_back(std::move(c));
   }
   // As fast as possible the feeder sleeps while every stream is far enough ahead; the worker
-  // wakes it once a stream has drained to half of that (then it refills in one burst).
+  // marks a stream once it has consumed all of it, and the feeder refills it in one burst, so the
+  // next service takes the whole limit again. (Marked earlier, at half or at the first block,
+  // the feeder topped streams up while they were being consumed, and the services shrank: 60-70 %
+  // more of them.)
   if (!config.realtime)
-    for (auto& c : cursors_) {
-      const std::uint64_t ahead = ahead_limit(c);
-      c.stream.input->set_consumption_listener(&consumed_, std::min(ahead - config.block_frames, ahead / 2));
-    }
+    for (auto& c : cursors_) c.stream.input->set_consumption_listener(&drained_, drained_.add_slot(), 0);
 }
 
 // Unconsumed audio a stream may have as fast as possible (at least one block).
@@ -78,7 +78,7 @@ void ReplayFeeder::join() noexcept {
 
 void ReplayFeeder::stop() noexcept {
   abort_.store(true, std::memory_order_release);
-  consumed_.ring();
+  drained_.ring();
   join();
   for (auto& c : cursors_) c.stream.input->set_consumption_listener(nullptr);
 }
@@ -153,30 +153,30 @@ void ReplayFeeder::run_realtime() noexcept {
   }
 }
 
+// Refills the stream up to its limit in one visit, with one clock read: the workers drain it to
+// half before marking it, so a visit pushes many blocks. One visit per block (a clock read and a
+// look at the worker's consumption count each) cost the feeder a quarter of the process in --max.
+void ReplayFeeder::refill(Cursor& c, std::size_t& open) noexcept {
+  if (c.ended) return;
+  const std::uint64_t limit = ahead_limit(c);
+  std::uint64_t in_flight = c.stream.input->unconsumed_frames();  // no mark: the pushes marked it
+  if (in_flight + config_.block_frames > limit) return;
+  const std::int64_t now = rt::steady_now_ns();
+  for (; in_flight + config_.block_frames <= limit; in_flight += config_.block_frames)
+    if (!push_block(c, now)) {
+      --open;
+      return;
+    }
+}
+
 void ReplayFeeder::run_as_fast_as_possible() noexcept {
   std::size_t open = cursors_.size();
+  for (Cursor& c : cursors_) refill(c, open);
+  // Then only the streams a worker marked as drained: no look at the others' consumption (a
+  // cache miss each, on a line the workers write).
   while (open > 0 && !abort_.load(std::memory_order_acquire)) {
-    bool progressed = false;
-    for (Cursor& c : cursors_) {
-      if (c.ended) continue;
-      // Refill the stream up to its limit in one visit, with one clock read: the workers drain
-      // it to half before ringing, so a visit pushes many blocks. One visit per block (a clock
-      // read and a look at the worker's consumption count each) cost the feeder a quarter of
-      // the process in --max.
-      const std::uint64_t limit = ahead_limit(c);
-      std::uint64_t in_flight = c.stream.input->unconsumed_frames();  // the pushes marked it
-      if (in_flight + config_.block_frames > limit) continue;
-      progressed = true;
-      const std::int64_t now = rt::steady_now_ns();
-      for (; in_flight + config_.block_frames <= limit; in_flight += config_.block_frames)
-        if (!push_block(c, now)) {
-          --open;
-          break;
-        }
-    }
-    // Every open stream is far enough ahead: sleep until a worker consumes something. The
-    // timeout only guards against a consumption that happened between the check and here.
-    if (!progressed && open > 0) consumed_.wait_for(std::chrono::milliseconds(5));
+    drained_.wait();
+    drained_.take([this, &open](std::uint32_t slot) { refill(cursors_[slot], open); });
   }
 }
 

@@ -29,7 +29,7 @@
 
 #include "coarticulation/phoneme.h"
 #include "runtime/engine/stream_input.h"
-#include "runtime/engine/wakeup.h"
+#include "runtime/engine/ready_streams.h"
 
 namespace jali::engine {
 
@@ -89,6 +89,7 @@ class ReplayFeeder {
   };
   void run() noexcept;
   bool push_block(Cursor& c, std::int64_t now_ns) noexcept;  // false: stream ended
+  void refill(Cursor& c, std::size_t& open) noexcept;        // as fast as possible
   std::int64_t next_due(const Cursor& c, std::int64_t start_ns) const noexcept;
   std::uint64_t ahead_limit(const Cursor& c) const noexcept;
   void run_realtime() noexcept;
@@ -96,7 +97,9 @@ class ReplayFeeder {
 
   std::vector<Cursor> cursors_;
   ReplayConfig config_;
-  Wakeup consumed_{256};  // rung by the workers when they consume this feeder's audio (short spin: it shares a core with the sink)
+  // As fast as possible: the streams the workers have drained to their low-water mark (one slot
+  // per cursor, marked by the workers; its doorbell wakes the feeder).
+  ReadyStreams drained_;
   std::atomic<bool> abort_{false};
   std::atomic<bool> done_{false};
   std::string scheduling_ = "normal";

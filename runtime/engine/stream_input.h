@@ -73,11 +73,14 @@ class StreamInput {
   // Any thread: in_flight_frames() without asking for a service. For a producer with a
   // consumption listener: each of its blocks already asked (push_audio).
   std::uint64_t unconsumed_frames() const noexcept;
-  // Rung by the worker when it consumed some of this stream's audio and no more than
-  // `low_water_frames` remain in flight (nullptr: none; default: after every consumption).
-  void set_consumption_listener(Wakeup* listener,
+  // `slot` of `listener` is marked by the worker when it consumed some of this stream's audio and
+  // no more than `low_water_frames` remain in flight, and when the stream finished (nullptr:
+  // none; default: after every consumption). A producer feeding many streams then visits only
+  // the ones that drained, not all of them at every wake.
+  void set_consumption_listener(ReadyStreams* listener, std::uint32_t slot = 0,
                                 std::uint64_t low_water_frames = UINT64_MAX) noexcept {
     listener_low_water_.store(low_water_frames, std::memory_order_relaxed);
+    listener_slot_.store(slot, std::memory_order_relaxed);
     listener_.store(listener, std::memory_order_release);
   }
 
@@ -95,7 +98,8 @@ class StreamInput {
   ControlQueue controls_;
   ReadyStreams& inbox_;
   std::uint32_t slot_;  // in inbox_
-  std::atomic<Wakeup*> listener_{nullptr};
+  std::atomic<ReadyStreams*> listener_{nullptr};
+  std::atomic<std::uint32_t> listener_slot_{0};
   std::atomic<std::uint64_t> listener_low_water_{UINT64_MAX};
 
   std::atomic<std::uint64_t> consumed_frames_{0};  // worker-written

@@ -383,7 +383,8 @@ void Worker::service(EngineStream& s) noexcept {
   // refilling meanwhile cannot keep the worker on one stream; what it adds has marked the
   // stream again for the next pass.
   const std::uint64_t budget = ended ? UINT64_MAX : s.input.unconsumed_frames();
-  Wakeup* const listener = s.input.listener_.load(std::memory_order_acquire);
+  ReadyStreams* const listener = s.input.listener_.load(std::memory_order_acquire);
+  const std::uint32_t listener_slot = s.input.listener_slot_.load(std::memory_order_relaxed);
   const std::uint64_t low_water = s.input.listener_low_water_.load(std::memory_order_relaxed);
   bool listener_rung = false;
   for (std::uint64_t taken = 0; taken < budget;) {
@@ -406,7 +407,7 @@ void Worker::service(EngineStream& s) noexcept {
     // A waiting producer hears once, when the stream is down to its low-water mark: it refills
     // while the rest is analysed, in one burst, not one wake-up (a system call each side) per block.
     if (listener != nullptr && !listener_rung && s.input.unconsumed_frames() <= low_water) {
-      listener->ring();
+      listener->mark(listener_slot);
       listener_rung = true;
     }
   }
@@ -463,7 +464,8 @@ void Worker::finish(EngineStream& s, std::int64_t arrival_ns) noexcept {
   s.finished = true;
   publish_counters(s);
   s.counters.finished.store(true, std::memory_order_release);
-  if (Wakeup* listener = s.input.listener_.load(std::memory_order_acquire)) listener->ring();
+  if (ReadyStreams* listener = s.input.listener_.load(std::memory_order_acquire))
+    listener->mark(s.input.listener_slot_.load(std::memory_order_relaxed));
   finished_signal_.ring();
 }
 
