@@ -1,5 +1,6 @@
 #pragma once
-// A worker's inbox: which of its streams have new input, and the doorbell that wakes it.
+// A worker's inbox: which of its streams have new input, and the doorbell that wakes it. (The
+// as-fast-as-possible replay keeps one too, of the streams the workers have drained.)
 //
 // Producers (audio threads, phoneme/control ingest, end of input) call mark(slot) after handing
 // over data the worker must act on (an audio block only at the stream's wake point,

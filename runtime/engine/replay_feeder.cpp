@@ -153,9 +153,9 @@ void ReplayFeeder::run_realtime() noexcept {
   }
 }
 
-// Refills the stream up to its limit in one visit, with one clock read: the workers drain it to
-// half before marking it, so a visit pushes many blocks. One visit per block (a clock read and a
-// look at the worker's consumption count each) cost the feeder a quarter of the process in --max.
+// Refills the stream up to its limit in one visit, with one clock read: a worker marks it once
+// drained, so a visit pushes the whole limit. One visit per block (a clock read and a look at the
+// worker's consumption count each) cost the feeder a quarter of the process in --max.
 void ReplayFeeder::refill(Cursor& c, std::size_t& open) noexcept {
   if (c.ended) return;
   const std::uint64_t limit = ahead_limit(c);

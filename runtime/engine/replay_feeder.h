@@ -6,9 +6,9 @@
 //     recorded (wall start + offset + (j+1)·block/rate, offsets staggering the streams evenly
 //     over one block period, as independent devices would be). A full ring drops (counted).
 //   realtime = false (as fast as possible): the same blocks and the same release points, but the
-//     feeder waits (on the engine's consumption doorbell) while more than max_ahead_seconds of a
-//     stream's audio is unconsumed: backpressure instead of drops, and latency that measures
-//     the engine, not a queue the feeder filled.
+//     feeder waits (for the workers to mark the streams they drained) while more than
+//     max_ahead_seconds of a stream's audio is unconsumed: backpressure instead of drops, and
+//     latency that measures the engine, not a queue the feeder filled.
 //
 // Phonemes: the simulated aligner has phoneme p at media time end(p) + aligner_lag. Each event
 // goes to the ingest queue before the audio block that reaches that time, stamped with its
@@ -97,8 +97,8 @@ class ReplayFeeder {
 
   std::vector<Cursor> cursors_;
   ReplayConfig config_;
-  // As fast as possible: the streams the workers have drained to their low-water mark (one slot
-  // per cursor, marked by the workers; its doorbell wakes the feeder).
+  // As fast as possible: the streams the workers have drained (one slot per cursor, marked by
+  // the workers; its doorbell wakes the feeder).
   ReadyStreams drained_;
   std::atomic<bool> abort_{false};
   std::atomic<bool> done_{false};
