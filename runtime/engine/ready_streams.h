@@ -21,7 +21,7 @@
 // worker sleeps, and while marks are pending a clock read, unless the caller passes the time it
 // already has: an audio block's arrival stamp);
 // wait() on the owning worker only; take() on the owner or on a worker helping it (work
-// stealing: each marked slot goes to exactly one of them, whichever exchanges its word first).
+// stealing: each marked slot goes to exactly one of them, whichever clears its bit first).
 //
 // Work stealing needs to know when the owner has stopped taking: pending_since_ns() is the
 // steady-clock time of the first mark after the last take (0: nothing marked since). A worker
@@ -72,14 +72,18 @@ class ReadyStreams {
   // stamped its data just before saves the clock reads: on a VM's kvm-clock each one costs a few
   // hundred ns, and the as-fast-as-possible replay marks every block.
   void mark(std::uint32_t slot, std::int64_t now_ns) noexcept {
-    if (set_bit(slot, now_ns)) bell_.ring();
-    if (!helpers_.empty()) call_helpers_if_stuck(now_ns);
+    LazyNow now{now_ns};
+    if (set_bit(slot, now)) bell_.ring();
+    if (!helpers_.empty()) call_helpers_if_stuck(now);
   }
   // The owner, for a slot it could not serve this pass (a helper was serving it, or the sinks had
   // not yet taken the helper's frames of it): marked again
   // without ringing, so the owner does not spin on its own doorbell; it retries on a short timed
   // wait instead (Worker::run).
-  void remark(std::uint32_t slot) noexcept { set_bit(slot, 0); }
+  void remark(std::uint32_t slot) noexcept {
+    LazyNow now{0};
+    set_bit(slot, now);
+  }
   // Any thread: wakes the worker without marking a stream (stop).
   void ring() noexcept { bell_.ring(); }
 
@@ -110,15 +114,24 @@ class ReadyStreams {
   std::int64_t pending_since_ns() const noexcept { return pending_since_ns_.load(std::memory_order_relaxed); }
 
  private:
+  // The steady-clock time of one mark: the caller's, or read once, when first needed (a mark
+  // that notes the pending time and then checks for a stuck owner reads the clock once, not twice).
+  struct LazyNow {
+    std::int64_t ns;
+    std::int64_t get() noexcept {
+      if (ns == 0) ns = rt::steady_now_ns();
+      return ns;
+    }
+  };
+
   // True if the bit was clear (the caller rings). The first mark after a take notes the time:
   // one clock read per owner pass at most, not one per mark.
-  bool set_bit(std::uint32_t slot, std::int64_t now_ns) noexcept {
+  bool set_bit(std::uint32_t slot, LazyNow& now) noexcept {
     const std::uint64_t bit = std::uint64_t{1} << (slot % 64);
     if ((bits_[slot / 64].fetch_or(bit, std::memory_order_acq_rel) & bit) != 0) return false;
     if (pending_since_ns_.load(std::memory_order_relaxed) == 0) {
       std::int64_t none = 0;
-      pending_since_ns_.compare_exchange_strong(none, now_ns != 0 ? now_ns : rt::steady_now_ns(),
-                                                std::memory_order_relaxed);
+      pending_since_ns_.compare_exchange_strong(none, now.get(), std::memory_order_relaxed);
     }
     return true;
   }
@@ -126,10 +139,9 @@ class ReadyStreams {
   // The owner has left marks waiting past the threshold: wake the helpers, which may be asleep
   // with nothing of their own to do. A clock read only while something is pending; a ring of a
   // helper that is awake is one atomic increment.
-  void call_helpers_if_stuck(std::int64_t now_ns) noexcept {
+  void call_helpers_if_stuck(LazyNow& now) noexcept {
     const std::int64_t since = pending_since_ns_.load(std::memory_order_relaxed);
-    if (since == 0) return;
-    if ((now_ns != 0 ? now_ns : rt::steady_now_ns()) - since < stuck_after_ns_) return;
+    if (since == 0 || now.get() - since < stuck_after_ns_) return;
     for (ReadyStreams* helper : helpers_) helper->ring();
   }
 

@@ -404,8 +404,9 @@ void Worker::service(EngineStream& s) noexcept {
                                            chunk.frames - update.skip_frames));
     s.input.consumed_frames_.fetch_add(chunk.frames, std::memory_order_release);
     s.last_block_frames = chunk.block_frames;
-    // A waiting producer hears once, when the stream is down to its low-water mark: it refills
-    // while the rest is analysed, in one burst, not one wake-up (a system call each side) per block.
+    // A waiting producer hears once per service, when the stream is down to its low-water mark
+    // (the as-fast-as-possible replay asks at 0: once drained): it refills in one burst, not one
+    // wake-up (a system call each side) per block.
     if (listener != nullptr && !listener_rung && s.input.unconsumed_frames() <= low_water) {
       listener->mark(listener_slot);
       listener_rung = true;
