@@ -80,7 +80,7 @@ std::vector<std::uint64_t> release_samples(const BenchMaterial& m, double lag_se
 }
 
 // --max: audio the feeder may queue per stream ahead of its worker (the ring holds 1 s).
-constexpr double kMaxModeAheadSeconds = 0.25;
+constexpr double kMaxModeAheadSeconds = 0.5;
 // --max: the receiver reads its socket every millisecond, as a client on a timer would, instead
 // of being woken for every batch the sink sends (thousands of wake-ups a second on the cores the
 // workers need; its latency figure is not the point of --max).
@@ -214,8 +214,8 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   rc.block_frames = s.block;
   rc.tick_seconds = s.feeder_tick_ms / 1000.0;
   rc.realtime_priority = s.realtime_priority > 0 && s.realtime ? std::min(99, s.realtime_priority + 1) : 0;
-  // --max measures throughput: let the feeder run up to a quarter second ahead of each
-  // stream's worker, so one doorbell hands over ~47 blocks instead of ~4 and the figure is the
+  // --max measures throughput: let the feeder run up to half a second ahead of each stream's
+  // worker, so one doorbell hands over ~94 blocks instead of ~4 and the figure is the
   // pipeline's cost, not a thread ping-pong per 20 ms (the 1 s ring holds it).
   if (!s.realtime) rc.max_ahead_seconds = kMaxModeAheadSeconds;
   engine::ReplayFeeder feeder(std::move(replay), rc);
