@@ -74,6 +74,7 @@ int run_bench_command(int argc, char** argv) {
   app.add_option("--hold-every", s.hold_every_ms, "--hold-cpu: period of the holds (ms, default 200)")->check(CLI::Range(1.0, 10000.0));
   app.add_option("--cpu-latency", s.cpu_latency_us, "real time: CPU latency QoS to hold during the run (us; 0 = idle CPUs poll instead of halting, the default; -1 = no request)")->check(CLI::Range(-1, 100000));
   app.add_option("--feeder-tick", s.feeder_tick_ms, "real time: simulated devices served on this tick (ms; 0 = one wake per block)")->check(CLI::Range(0.0, 100.0));
+  auto* trace = app.add_option("--trace", s.trace_path, "write the run's worker passes, feeder ticks, deadline misses and platform stalls to this CSV, and summarise where the misses fell (docs/bench.md)");
   app.add_option("--audio", s.audio, "speech audio (default: bundled human_alsa_front_left.wav)");
   app.add_option("--phonemes", s.phonemes, "its aligned phonemes (TextGrid or JSON lines)");
   auto* rt = app.add_flag("--realtime", realtime, "pace the replay at real time (default)");
@@ -86,7 +87,8 @@ int run_bench_command(int argc, char** argv) {
   app.add_flag("--in-phase", s.in_phase, "every stream plays the material from the same instant (default: stream i plays it from i/N of an utterance in, so the streams also end one after another)");
   app.add_option("--capacity-limit", capacity_limit, "upper bound of the capacity search")->check(CLI::Range(1, 65536));
   app.add_option("--capacity-trials", s.capacity_trials, "--find-capacity: a stream count passes only if each of K trials does (default 1)")->check(CLI::Range(1, 100));
-  app.add_option("--sweep-latency", sweep, "comma-separated look-aheads (ms): fidelity vs the offline render")->excludes(fc);
+  auto* sw = app.add_option("--sweep-latency", sweep, "comma-separated look-aheads (ms): fidelity vs the offline render")->excludes(fc);
+  trace->excludes(fc)->excludes(sw);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -61,6 +61,16 @@ nlohmann::json to_json(const BenchResult& r) {
                    {"hold_cpu_ms", s.hold_cpu_ms}, {"hold_every_ms", s.hold_every_ms}, {"cpu_latency_us", s.cpu_latency_us},
                    {"rt_priority", s.realtime_priority}, {"in_phase", s.in_phase}, {"capacity_trials", s.capacity_trials}, {"material", r.material},
                    {"cores", std::thread::hardware_concurrency()}};
+  if (r.traced) {
+    const TraceSummary& t = r.trace;
+    j["settings"]["trace"] = s.trace_path;
+    j["trace"] = {{"passes", t.passes}, {"feeder_ticks", t.ticks}, {"misses", t.misses},
+                  {"not_recorded", t.not_recorded}, {"bursts", t.bursts}, {"largest_burst", t.largest_burst},
+                  {"bursts_in_stall", t.bursts_in_stall}, {"bursts_worker_off_cpu", t.bursts_worker_off_cpu},
+                  {"bursts_slow_feeder_tick", t.bursts_slow_feeder_tick}, {"bursts_unexplained", t.bursts_unexplained},
+                  {"longest_off_cpu_pass_ms", static_cast<double>(t.longest_off_cpu_pass_ns) * 1e-6},
+                  {"longest_feeder_tick_ms", static_cast<double>(t.longest_feeder_tick_ns) * 1e-6}};
+  }
   return j;
 }
 
@@ -110,6 +120,17 @@ std::string format_table(const BenchResult& r) {
              static_cast<double>(r.deferred_services));
   o += fmt("  peak RSS %.1f MB; %.1f kB allocated per stream; heap in ", r.peak_rss_mb, r.memory_per_stream_kb) +
        (r.huge_page_heap ? "2 MB pages\n" : "4 kB pages\n");
+  if (r.traced) {
+    const TraceSummary& t = r.trace;
+    auto n = [](std::uint64_t v) { return static_cast<double>(v); };
+    o += "  trace: " + s.trace_path + fmt(": %.0f passes, %.0f feeder ticks, %.0f misses kept (%.0f records past the logs' capacity)\n",
+                                          n(t.passes), n(t.ticks), n(t.misses), n(t.not_recorded));
+    o += fmt("    misses in %.0f burst(s), the largest %.0f; first overlap: a platform stall %.0f, a worker pass off its CPU %.0f,",
+             n(t.bursts), n(t.largest_burst), n(t.bursts_in_stall), n(t.bursts_worker_off_cpu)) +
+         fmt(" a feeder tick > D/4 %.0f, none %.0f\n", n(t.bursts_slow_feeder_tick), n(t.bursts_unexplained));
+    o += fmt("    longest time a pass was off its CPU %.3f ms; longest feeder tick %.3f ms\n",
+             static_cast<double>(t.longest_off_cpu_pass_ns) * 1e-6, static_cast<double>(t.longest_feeder_tick_ns) * 1e-6);
+  }
   return o;
 }
 

@@ -81,6 +81,9 @@ std::vector<std::uint64_t> release_samples(const BenchMaterial& m, double lag_se
 
 // --max: audio the feeder may queue per stream ahead of its worker (the ring holds 1 s).
 constexpr double kMaxModeAheadSeconds = 0.5;
+
+// --trace: passes per worker and feeder ticks kept at most (32 and 24 bytes each).
+constexpr std::size_t kTraceCapacityLimit = 2'000'000;
 // --max: the receiver reads its socket every millisecond, as a client on a timer would, instead
 // of being woken for every batch the sink sends (thousands of wake-ups a second on the cores the
 // workers need; its latency figure is not the point of --max).
@@ -190,6 +193,14 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   ec.realtime_priority = s.realtime ? s.realtime_priority : 0;
   ec.steal_after_seconds = s.steal_after_ms / 1000.0;
   ec.pin_workers = s.hold_cpu_ms > 0.0;
+  // A trace keeps every pass and tick of a run of the expected length (a few thousand passes per
+  // worker-second at most), up to a bound; later ones are counted.
+  std::ofstream trace_file;
+  if (!s.trace_path.empty()) {
+    trace_file.open(s.trace_path);
+    if (!trace_file) throw InputError("--trace: cannot write " + s.trace_path);
+    ec.pass_trace_capacity = std::min<std::size_t>(kTraceCapacityLimit, static_cast<std::size_t>(s.seconds * 20000.0) + 10000);
+  }
   engine::Engine engine(ec);
   std::vector<engine::ReplayStream> replay;
   const PhasedMaterial phases = phase_streams(m, s.streams, s.in_phase);
@@ -218,6 +229,10 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   // worker, so one doorbell hands over ~94 blocks instead of ~4 and the figure is the
   // pipeline's cost, not a thread ping-pong per 20 ms (the 1 s ring holds it).
   if (!s.realtime) rc.max_ahead_seconds = kMaxModeAheadSeconds;
+  if (!s.trace_path.empty()) {
+    const double ticks_per_second = s.feeder_tick_ms > 0.0 ? 1000.0 / s.feeder_tick_ms : s.streams * s.rate / static_cast<double>(s.block);
+    rc.tick_trace_capacity = std::min<std::size_t>(kTraceCapacityLimit, static_cast<std::size_t>((s.seconds + 1.0) * ticks_per_second) + 1000);
+  }
   engine::ReplayFeeder feeder(std::move(replay), rc);
 
   rt::StallProbeConfig pc;
@@ -228,6 +243,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   const std::int64_t halts0 = s.realtime ? rt::idle_halts_so_far() : -1;
   const double cpu0 = cpu_seconds_now();
   const auto t0 = std::chrono::steady_clock::now();
+  const std::int64_t origin_ns = rt::steady_now_ns();
   if (s.realtime) probe.start();
   engine.start();
   r.scheduling = engine.scheduling();
@@ -272,6 +288,19 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   r.wall_seconds = std::chrono::duration<double>(t1 - t0).count();
   r.cpu_seconds = cpu_seconds_now() - cpu0;
   if (!finished) std::fprintf(stderr, "jali bench: warning: the run did not finish in time; figures cover what ran\n");
+  if (trace_file.is_open()) {
+    BenchTrace trace;
+    trace.origin_ns = origin_ns;
+    trace.workers = engine.worker_traces();
+    trace.ticks.assign(feeder.ticks().events().begin(), feeder.ticks().events().end());
+    trace.ticks_over = feeder.ticks().over();
+    trace.stalls = probe.stalls();
+    r.traced = true;
+    r.trace = summarise_trace(trace, static_cast<std::int64_t>(std::llround(s.deadline_ms * 1e6)));
+    write_trace_csv(trace, trace_file);
+    trace_file.close();
+    if (!trace_file) throw InputError("--trace: writing " + s.trace_path + " failed");
+  }
 
   const engine::StreamStats total = engine.stats().total();
   r.frames = total.frames;
@@ -295,6 +324,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
 
 CapacityResult find_capacity(const BenchSettings& base, int limit, void (*progress)(const char*)) {
   validate(base);
+  if (!base.trace_path.empty()) throw InputError("--trace records one run: not with --find-capacity");
   BenchSettings s = base;
   s.realtime = true;
   const BenchMaterial m = load(s);
@@ -355,6 +385,7 @@ CapacityResult find_capacity(const BenchSettings& base, int limit, void (*progre
 }
 
 std::vector<SweepRow> sweep_latency(const BenchSettings& s, const std::vector<double>& latencies_ms) {
+  if (!s.trace_path.empty()) throw InputError("--trace records one run: not with --sweep-latency");
   validate(s);
   const BenchMaterial m = load(s);
   RenderOptions ro;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "runtime/bench/bench_material.h"
+#include "runtime/bench/bench_trace.h"
 #include "runtime/bench/hdr_histogram.h"
 
 namespace jali::bench {
@@ -51,6 +52,9 @@ struct BenchSettings {
   // Every stream plays the material from the same instant (worst case: their load bursts
   // coincide). Default: stream i plays it from i / N of an utterance in (bench::phase_streams).
   bool in_phase = false;
+  // Non-empty: the run's passes, feeder ticks, misses and stalls are written there as CSV
+  // (bench::write_trace_csv) and summarised in BenchResult::trace. One run only.
+  std::string trace_path;
   std::string audio;          // empty: the bundled corpus utterance
   std::string phonemes;
 };
@@ -104,6 +108,9 @@ struct BenchResult {
   // (rt::idle_halts_so_far); 0 while a 0 µs --cpu-latency request is held (but for a halt
   // under way as it came, counted when it ends); -1: not known.
   std::int64_t idle_halts = -1;
+  // settings.trace_path given: what the trace shows (summarise_trace).
+  bool traced = false;
+  TraceSummary trace;
 };
 
 // The per-frame compute probe: one VoicePipeline on this thread, fed exactly up to each frame's

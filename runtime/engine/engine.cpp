@@ -73,7 +73,8 @@ void Engine::start() {
     impl_->workers.push_back(std::make_unique<Worker>(i, std::move(mine), runners,
                                                       impl_->config.audio_chunk_frames,
                                                       *impl_->inboxes[static_cast<std::size_t>(i)],
-                                                      impl_->finished_signal));
+                                                      impl_->finished_signal,
+                                                      impl_->config.pass_trace_capacity));
   }
   for (auto& worker : impl_->workers) {
     std::vector<Worker*> peers;
@@ -202,7 +203,20 @@ EngineStats Engine::stats() const {
 
 std::vector<rt::MissWindow> Engine::miss_windows() const {
   std::vector<rt::MissWindow> out;
-  for (const auto& w : impl_->workers) out.insert(out.end(), w->misses().begin(), w->misses().end());
+  for (const auto& w : impl_->workers) out.insert(out.end(), w->misses().events().begin(), w->misses().events().end());
+  return out;
+}
+
+std::vector<WorkerTrace> Engine::worker_traces() const {
+  std::vector<WorkerTrace> out;
+  for (const auto& w : impl_->workers) {
+    WorkerTrace t;
+    t.passes.assign(w->passes().events().begin(), w->passes().events().end());
+    t.passes_over = w->passes().over();
+    t.misses.assign(w->misses().events().begin(), w->misses().events().end());
+    t.misses_over = w->misses().over();
+    out.push_back(std::move(t));
+  }
   return out;
 }
 

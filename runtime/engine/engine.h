@@ -28,6 +28,14 @@ namespace jali::engine {
 using StreamId = std::uint32_t;
 struct EngineStream;
 
+// What one worker recorded over a run, for a trace (Engine::worker_traces).
+struct WorkerTrace {
+  std::vector<PassRecord> passes;  // EngineConfig::pass_trace_capacity at most
+  std::uint64_t passes_over = 0;   // passes beyond it, counted only
+  std::vector<rt::MissWindow> misses;  // Worker::kMissLog at most
+  std::uint64_t misses_over = 0;
+};
+
 class Engine {
  public:
   // Throws std::invalid_argument for workers < 1.
@@ -68,6 +76,8 @@ class Engine {
   // After stop(): the deadline misses the workers kept (Worker::kMissLog each), as windows
   // from audio arrival to emission.
   std::vector<rt::MissWindow> miss_windows() const;
+  // After stop(): each worker's recorded passes and misses, in worker order.
+  std::vector<WorkerTrace> worker_traces() const;
   // After stop(): each worker's busy time, CPU time and wake count (Worker::load).
   std::vector<WorkerLoad> worker_loads() const;
   // After stop(): one message per sink that failed (e.g. its file could not be written).

@@ -12,7 +12,8 @@
 
 namespace jali::engine {
 
-ReplayFeeder::ReplayFeeder(std::vector<ReplayStream> streams, ReplayConfig config) : config_(config) {
+ReplayFeeder::ReplayFeeder(std::vector<ReplayStream> streams, ReplayConfig config)
+    : config_(config), ticks_(config.realtime ? config.tick_trace_capacity : 0) {
   if (config.block_frames == 0) throw std::invalid_argument("replay: block_frames must be > 0");
   if (!(config.max_ahead_seconds > 0.0)) throw std::invalid_argument("replay: max_ahead_seconds must be > 0");
   if (!(config.tick_seconds >= 0.0 && config.tick_seconds < 1.0))
@@ -143,13 +144,16 @@ void ReplayFeeder::run_realtime() noexcept {
     if (due > now) std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
     const std::int64_t t = rt::steady_now_ns();
     last_wake = t;
+    std::uint32_t blocks = 0;
     for (Cursor& c : cursors_) {
       if (c.ended || c.due_ns > t) continue;
+      ++blocks;
       if (!push_block(c, t))
         --open;
       else
         c.due_ns = next_due(c, start);
     }
+    if (ticks_.enabled()) ticks_.push({t, rt::steady_now_ns(), blocks});
   }
 }
 

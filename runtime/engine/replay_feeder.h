@@ -30,6 +30,7 @@
 #include "coarticulation/phoneme.h"
 #include "runtime/engine/stream_input.h"
 #include "runtime/engine/ready_streams.h"
+#include "runtime/rt/bounded_log.h"
 
 namespace jali::engine {
 
@@ -41,6 +42,14 @@ struct ReplayStream {
   // Optional: the sample before which each phoneme is released (one per phoneme, non-decreasing;
   // must outlive the feeder). Empty: end time + aligner_lag_seconds.
   std::span<const std::uint64_t> release_samples;
+};
+
+// One wake of the real-time feeder, for a trace (ReplayConfig::tick_trace_capacity): when it
+// woke, when it had pushed every block then due, and how many.
+struct FeederTick {
+  std::int64_t begin_ns = 0;  // steady clock
+  std::int64_t end_ns = 0;
+  std::uint32_t blocks = 0;
 };
 
 struct ReplayConfig {
@@ -57,6 +66,8 @@ struct ReplayConfig {
   // which run above the engine's workers (a device callback is never held up by processing):
   // give it a priority above EngineConfig::realtime_priority. Refused: see scheduling().
   int realtime_priority = 0;
+  // realtime: the first this many ticks are recorded (ticks()); 0 = none.
+  std::size_t tick_trace_capacity = 0;
 };
 
 class ReplayFeeder {
@@ -76,6 +87,8 @@ class ReplayFeeder {
   bool done() const noexcept { return done_.load(std::memory_order_acquire); }
   // After start(): "normal", "SCHED_FIFO N" or "normal (why the priority was refused)".
   const std::string& scheduling() const noexcept { return scheduling_; }
+  // After join() or stop(): the recorded ticks (ReplayConfig::tick_trace_capacity).
+  const rt::BoundedLog<FeederTick>& ticks() const noexcept { return ticks_; }
 
  private:
   struct Cursor {
@@ -100,6 +113,7 @@ class ReplayFeeder {
   // As fast as possible: the streams the workers have drained (one slot per cursor, marked by
   // the workers; its doorbell wakes the feeder).
   ReadyStreams drained_;
+  rt::BoundedLog<FeederTick> ticks_;
   std::atomic<bool> abort_{false};
   std::atomic<bool> done_{false};
   std::string scheduling_ = "normal";

@@ -38,6 +38,9 @@ struct EngineConfig {
   // better. For measuring a held CPU (`jali bench --hold-cpu`), where a worker must not simply
   // move away from it.
   bool pin_workers = false;
+  // Per worker: service passes recorded for a trace (Worker::passes), the first this many; 0 = none
+  // (and no CPU-time reads per pass).
+  std::size_t pass_trace_capacity = 0;
 };
 
 }  // namespace jali::engine

@@ -20,6 +20,14 @@ namespace jali::engine {
 
 namespace {
 constexpr std::size_t kFrameScratch = 64;
+
+// The calling thread's CPU time. A system call (no vDSO for it), made only when passes are traced.
+std::int64_t thread_cpu_ns() noexcept {
+  timespec t{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t) != 0) return 0;
+  return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
+}
+
 // A quarter of the smallest sink queue (1024 frames, Engine::start).
 constexpr std::size_t kAnnounceEvery = 256;
 // How soon a worker retries a stream it had to put off (busy on a helper, or its frames from the
@@ -49,15 +57,16 @@ EngineStream::EngineStream(std::uint32_t id, const StreamConfig& cfg, int worker
 }
 
 Worker::Worker(int index, std::vector<EngineStream*> streams, std::vector<sinks::SinkRunner*> sinks,
-               std::size_t audio_chunk_frames, ReadyStreams& inbox, Wakeup& finished_signal)
+               std::size_t audio_chunk_frames, ReadyStreams& inbox, Wakeup& finished_signal,
+               std::size_t pass_trace_capacity)
     : index_(index),
       streams_(inbox.slots(), nullptr),
       sinks_(std::move(sinks)),
       audio_scratch_(std::max<std::size_t>(audio_chunk_frames, 1)),
       frame_scratch_(kFrameScratch),
+      passes_(pass_trace_capacity),
       inbox_(inbox),
       finished_signal_(finished_signal) {
-  misses_.reserve(kMissLog);
   for (EngineStream* s : streams) {
     const std::uint32_t slot = s->input.inbox_slot();
     if (slot >= streams_.size() || streams_[slot] != nullptr)
@@ -116,6 +125,8 @@ void Worker::run() noexcept {
     {
       rt::RealtimeScope scope;
       const std::int64_t begin = rt::steady_now_ns();
+      const std::int64_t cpu_begin = passes_.enabled() ? thread_cpu_ns() : 0;
+      const std::uint64_t services_before = load_.services, helped_before = load_.helped_services;
       retry = false;
       inbox_.take([this, &retry](std::uint32_t slot) {
         if (try_service(*streams_[slot])) return;
@@ -128,15 +139,18 @@ void Worker::run() noexcept {
         watch = help_peers(rt::steady_now_ns());
       }
       announce_frames();
-      load_.busy_ns += rt::steady_now_ns() - begin;
+      const std::int64_t end = rt::steady_now_ns();
+      load_.busy_ns += end - begin;
       ++load_.passes;
+      if (passes_.enabled())
+        passes_.push({begin, end, thread_cpu_ns() - cpu_begin, static_cast<std::uint32_t>(load_.services - services_before),
+                      static_cast<std::uint32_t>(load_.helped_services - helped_before)});
     }
     if (stopping) {
       // Whatever input is still open ends now, with what it has.
       for (EngineStream* s : streams_) finish_at_stop(*s);
       announce_frames();
-      timespec cpu{};
-      if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu) == 0) load_.cpu_ns = cpu.tv_sec * 1'000'000'000LL + cpu.tv_nsec;
+      load_.cpu_ns = thread_cpu_ns();
       return;
     }
   }
@@ -347,7 +361,7 @@ void Worker::emit(EngineStream& s) noexcept {
       sum_latency += latency;
       if (latency > s.deadline_ns) {
         ++misses;
-        if (misses_.size() < misses_.capacity()) misses_.push_back({s.arrival_ns, now});
+        misses_.push({s.arrival_ns, now});
       }
       for (sinks::SinkRunner* sink : sinks_)
         if (!sink->try_push(index_, f)) ++dropped;

@@ -34,6 +34,7 @@
 #include "runtime/engine/stream_stats.h"
 #include "runtime/engine/worker_load.h"
 #include "runtime/engine/wakeup.h"
+#include "runtime/rt/bounded_log.h"
 #include "runtime/rt/platform_stall_probe.h"
 #include "runtime/rt/stream_clock.h"
 #include "runtime/sinks/sink_runner.h"
@@ -100,7 +101,8 @@ class Worker {
   // `streams`: the ones this worker owns, each holding a slot of `inbox`. `sinks`: every sink
   // runner (this worker is producer `index` of each). Scratch allocated here.
   Worker(int index, std::vector<EngineStream*> streams, std::vector<sinks::SinkRunner*> sinks,
-         std::size_t audio_chunk_frames, ReadyStreams& inbox, Wakeup& finished_signal);
+         std::size_t audio_chunk_frames, ReadyStreams& inbox, Wakeup& finished_signal,
+         std::size_t pass_trace_capacity = 0);
   ~Worker();
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
@@ -117,7 +119,9 @@ class Worker {
   // After stop(): the first kMissLog deadline misses (arrival, emit), to be read against the
   // platform's stalls (rt::PlatformStallProbe). Later misses are counted, not kept.
   static constexpr std::size_t kMissLog = 4096;
-  const std::vector<rt::MissWindow>& misses() const noexcept { return misses_; }
+  const rt::BoundedLog<rt::MissWindow>& misses() const noexcept { return misses_; }
+  // After stop(): the first passes (EngineConfig::pass_trace_capacity), empty if not asked for.
+  const rt::BoundedLog<PassRecord>& passes() const noexcept { return passes_; }
   // Control thread: services what is queued, finishes every stream still open, joins.
   void stop() noexcept;
   // After stop(): where the thread's time went. busy = wall time inside service passes; cpu =
@@ -154,7 +158,8 @@ class Worker {
   std::vector<sinks::SinkRunner*> sinks_;
   std::vector<float> audio_scratch_;
   std::vector<Frame> frame_scratch_;
-  std::vector<rt::MissWindow> misses_;  // reserved kMissLog
+  rt::BoundedLog<rt::MissWindow> misses_{kMissLog};
+  rt::BoundedLog<PassRecord> passes_;
   ReadyStreams& inbox_;
   Wakeup& finished_signal_;
   WorkerLoad load_;  // worker-written; read after join

@@ -16,4 +16,15 @@ struct WorkerLoad {
   std::uint64_t deferred_services = 0;  // services put off: the stream was busy on the other worker
 };
 
+// One service pass of a worker, for `jali bench --trace` (EngineConfig::pass_trace_capacity):
+// its wall interval, the CPU time the thread was charged in it (much less than the wall time: the
+// thread lost its CPU mid-pass) and what it served.
+struct PassRecord {
+  std::int64_t begin_ns = 0;  // steady clock
+  std::int64_t end_ns = 0;
+  std::int64_t cpu_ns = 0;
+  std::uint32_t services = 0;  // own and helped
+  std::uint32_t helped = 0;    // of a peer's streams
+};
+
 }  // namespace jali::engine

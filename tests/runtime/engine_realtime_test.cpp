@@ -1,7 +1,8 @@
 // Real-time safety, proven with rt's counting harness (realtime_interposer.cpp in this binary):
 // after warm-up, the audio thread and the engine worker make zero allocations, frees and lock
 // acquisitions over a whole utterance - also while live controls (JA/LI overrides and releases,
-// latency changes, mute) arrive from another thread and the worker applies them.
+// latency changes, mute) arrive from another thread and the worker applies them, and while it
+// records its passes for a trace (`jali bench --trace`), past its log's capacity too.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -19,10 +20,15 @@ TEST_CASE("audio thread and engine worker neither allocate, free nor lock after 
           "[engine][realtime]") {
   REQUIRE((rt::installed_probes() & rt::kAllocationProbe) != 0);
   REQUIRE((rt::installed_probes() & rt::kLockProbe) != 0);
+  // 0: no pass trace; 64: a trace that fills within the warm-up, so the measured part counts
+  // passes past the capacity; 1 << 16: one that keeps every pass.
+  const std::size_t trace_capacity = GENERATE(std::size_t{0}, std::size_t{64}, std::size_t{1} << 16);
   for (const std::string& name : {std::string("festival_slt_question"), std::string("human_alsa_front_left")}) {
-    INFO(name);
+    INFO(name << ", pass trace capacity " << trace_capacity);
     const Utterance u = load_utterance(name);
-    engine::Engine e;
+    engine::EngineConfig ec;
+    ec.pass_trace_capacity = trace_capacity;
+    engine::Engine e(ec);
     engine::StreamConfig sc;
     sc.pipeline.sample_rate = u.clip.sample_rate;
     sc.pipeline.latency = 0.04;
@@ -94,6 +100,21 @@ TEST_CASE("audio thread and engine worker neither allocate, free nor lock after 
     CHECK(s.controls_applied == next_control);
     CHECK(next_control == controls.size());
     CHECK(s.controls_rejected == 0);
+    const engine::WorkerTrace trace = e.worker_traces().at(0);
+    const std::uint64_t passes = e.worker_loads().at(0).passes;
+    CHECK(trace.passes.size() == std::min<std::uint64_t>(trace_capacity, passes));
+    CHECK(trace.passes.size() + trace.passes_over == (trace_capacity > 0 ? passes : 0));
+    std::uint64_t services = 0;
+    for (std::size_t i = 0; i < trace.passes.size(); ++i) {
+      const engine::PassRecord& p = trace.passes[i];
+      CHECK(p.begin_ns <= p.end_ns);
+      CHECK(p.cpu_ns >= 0);
+      if (i > 0) CHECK(trace.passes[i - 1].end_ns <= p.begin_ns);
+      services += p.services;
+    }
+    // Every service but those of the stop itself (Worker::finish_at_stop) is inside some pass.
+    CHECK(services <= e.worker_loads().at(0).services);
+    if (trace_capacity == (std::size_t{1} << 16)) CHECK(services + 1 >= e.worker_loads().at(0).services);
     std::printf("\nrealtime %s: %llu scopes after warm-up, %zu live controls, %llu allocations, %llu frees, %llu locks\n",
                 name.c_str(),
                 static_cast<unsigned long long>(c.scopes), next_control, static_cast<unsigned long long>(c.allocations),

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <map>
+#include <set>
 #include <random>
 #include <thread>
 
@@ -166,6 +168,55 @@ TEST_CASE("bench: --sweep-latency: at a look-ahead beyond the model horizon stre
   const auto table = jali::test::run_jali("bench --seconds 2 --sweep-latency 0,80");
   REQUIRE(table.exit_code == 0);
   CHECK(table.out.find("look-ahead") != std::string::npos);
+}
+
+TEST_CASE("bench: --trace writes the run's passes, feeder ticks, misses and stalls as CSV and summarises them",
+          "[devices_and_ports]") {
+  const auto dir = jali::test::temp_dir("bench-trace");
+  const std::string path = (dir / "trace.csv").string();
+  const auto r = jali::test::run_jali("bench --streams 2 --workers 2 --seconds 2 --json --trace " + path);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  REQUIRE(j.contains("trace"));
+  const json& t = j["trace"];
+  CHECK(j["settings"]["trace"] == path);
+  CHECK(t["not_recorded"] == 0);
+  CHECK(t["passes"] == j["worker_load"]["passes"]);
+  CHECK(t["feeder_ticks"].get<std::uint64_t>() > 0);
+  CHECK(t["misses"] == j["deadline_misses"]);
+  CHECK(t["bursts"].get<std::uint64_t>() <= t["misses"].get<std::uint64_t>());
+  CHECK(t["bursts_in_stall"].get<std::uint64_t>() + t["bursts_worker_off_cpu"].get<std::uint64_t>() +
+            t["bursts_slow_feeder_tick"].get<std::uint64_t>() + t["bursts_unexplained"].get<std::uint64_t>() ==
+        t["bursts"].get<std::uint64_t>());
+  CHECK(t["longest_feeder_tick_ms"].get<double>() >= 0.0);
+  std::ifstream in(path);
+  std::string line;
+  REQUIRE(std::getline(in, line));
+  CHECK(line == "kind,who,begin_ms,end_ms,cpu_ms,count,helped");
+  std::map<std::string, std::uint64_t> kinds;
+  std::set<std::string> workers;
+  while (std::getline(in, line)) {
+    const std::string kind = line.substr(0, line.find(','));
+    ++kinds[kind];
+    if (kind == "pass") workers.insert(line.substr(5, line.find(',', 5) - 5));
+  }
+  CHECK(kinds["pass"] == t["passes"].get<std::uint64_t>());
+  CHECK(kinds["tick"] == t["feeder_ticks"].get<std::uint64_t>());
+  CHECK(kinds["miss"] == t["misses"].get<std::uint64_t>());
+  CHECK(kinds["stall"] == std::min<std::uint64_t>(j["platform"]["stalls"].get<std::uint64_t>(), 4096 * j["settings"]["cores"].get<std::uint64_t>()));
+  CHECK(workers == std::set<std::string>{"work0", "work1"});
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("bench: --trace is refused where it cannot be written and with more than one run") {
+  auto r = jali::test::run_jali("bench --seconds 1 --trace /nonexistent/dir/trace.csv");
+  CHECK(r.exit_code != 0);
+  CHECK(r.err.find("--trace") != std::string::npos);
+  r = jali::test::run_jali("bench --find-capacity --trace /tmp/jali-trace-refused.csv");
+  CHECK(r.exit_code != 0);
+  r = jali::test::run_jali("bench --sweep-latency 0,40 --trace /tmp/jali-trace-refused.csv");
+  CHECK(r.exit_code != 0);
 }
 
 TEST_CASE("bench: bad input is refused with a message") {

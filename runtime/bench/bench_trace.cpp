@@ -1,0 +1,116 @@
+#include "runtime/bench/bench_trace.h"
+
+#include <algorithm>
+#include <cinttypes>
+#include <cstdio>
+#include <string>
+
+namespace jali::bench {
+
+namespace {
+
+struct Window {
+  std::int64_t begin_ns, end_ns;
+};
+
+bool overlaps(std::int64_t begin, std::int64_t end, const Window& w) noexcept {
+  return begin <= w.end_ns && end >= w.begin_ns;
+}
+
+// A pass of some worker over `w`, at least `min_wall` long, charged less than half its wall time.
+bool off_cpu_pass_over(const BenchTrace& t, const Window& w, std::int64_t min_wall) noexcept {
+  for (const engine::WorkerTrace& worker : t.workers) {
+    // One worker's passes follow each other: sorted by begin and by end alike.
+    auto it = std::lower_bound(worker.passes.begin(), worker.passes.end(), w.begin_ns,
+                               [](const engine::PassRecord& p, std::int64_t x) { return p.end_ns < x; });
+    for (; it != worker.passes.end() && it->begin_ns <= w.end_ns; ++it) {
+      const std::int64_t wall = it->end_ns - it->begin_ns;
+      if (wall >= min_wall && 2 * it->cpu_ns < wall) return true;
+    }
+  }
+  return false;
+}
+
+bool slow_tick_over(const BenchTrace& t, const Window& w, std::int64_t min_length) noexcept {
+  auto it = std::lower_bound(t.ticks.begin(), t.ticks.end(), w.begin_ns,
+                             [](const engine::FeederTick& k, std::int64_t x) { return k.end_ns < x; });
+  for (; it != t.ticks.end() && it->begin_ns <= w.end_ns; ++it)
+    if (it->end_ns - it->begin_ns >= min_length && overlaps(it->begin_ns, it->end_ns, w)) return true;
+  return false;
+}
+
+}  // namespace
+
+TraceSummary summarise_trace(const BenchTrace& t, std::int64_t deadline_ns) {
+  TraceSummary s;
+  s.ticks = t.ticks.size();
+  s.not_recorded = t.ticks_over;
+  for (const engine::FeederTick& k : t.ticks) s.longest_feeder_tick_ns = std::max(s.longest_feeder_tick_ns, k.end_ns - k.begin_ns);
+  const std::int64_t quarter = deadline_ns / 4;
+  for (const engine::WorkerTrace& w : t.workers) {
+    s.passes += w.passes.size();
+    s.misses += w.misses.size();
+    s.not_recorded += w.passes_over + w.misses_over;
+    for (const engine::PassRecord& p : w.passes)
+      s.longest_off_cpu_pass_ns = std::max(s.longest_off_cpu_pass_ns, p.end_ns - p.begin_ns - p.cpu_ns);
+
+    std::vector<rt::MissWindow> misses = w.misses;
+    std::sort(misses.begin(), misses.end(),
+              [](const rt::MissWindow& a, const rt::MissWindow& b) { return a.emit_ns < b.emit_ns; });
+    for (std::size_t i = 0; i < misses.size();) {
+      std::size_t j = i + 1;
+      Window window{misses[i].arrival_ns, misses[i].emit_ns};
+      while (j < misses.size() && misses[j].emit_ns - misses[j - 1].emit_ns < kBurstGapNs) {
+        window.begin_ns = std::min(window.begin_ns, misses[j].arrival_ns);
+        window.end_ns = std::max(window.end_ns, misses[j].emit_ns);
+        ++j;
+      }
+      ++s.bursts;
+      s.largest_burst = std::max<std::uint64_t>(s.largest_burst, j - i);
+      const rt::MissWindow whole{window.begin_ns, window.end_ns};
+      if (rt::explained_by_stalls(std::span<const rt::MissWindow>(&whole, 1), t.stalls) > 0)
+        ++s.bursts_in_stall;
+      else if (off_cpu_pass_over(t, window, quarter))
+        ++s.bursts_worker_off_cpu;
+      else if (slow_tick_over(t, window, quarter))
+        ++s.bursts_slow_feeder_tick;
+      else
+        ++s.bursts_unexplained;
+      i = j;
+    }
+  }
+  return s;
+}
+
+void write_trace_csv(const BenchTrace& t, std::ostream& out) {
+  struct Line {
+    std::int64_t begin_ns, end_ns, cpu_ns;  // cpu_ns < 0: not a pass
+    const char* kind;
+    std::string who;
+    std::uint64_t count, helped;
+  };
+  std::vector<Line> lines;
+  for (std::size_t w = 0; w < t.workers.size(); ++w) {
+    const std::string who = "work" + std::to_string(w);
+    for (const engine::PassRecord& p : t.workers[w].passes)
+      lines.push_back({p.begin_ns, p.end_ns, p.cpu_ns, "pass", who, p.services, p.helped});
+    for (const rt::MissWindow& m : t.workers[w].misses) lines.push_back({m.arrival_ns, m.emit_ns, -1, "miss", who, 1, 0});
+  }
+  for (const engine::FeederTick& k : t.ticks) lines.push_back({k.begin_ns, k.end_ns, -1, "tick", "feeder", k.blocks, 0});
+  for (const rt::PlatformStall& s : t.stalls)
+    lines.push_back({s.expected_ns, s.woke_ns, -1, "stall", "cpu" + std::to_string(s.cpu), 1, 0});
+  std::stable_sort(lines.begin(), lines.end(), [](const Line& a, const Line& b) { return a.begin_ns < b.begin_ns; });
+
+  auto ms = [&t](std::int64_t ns) { return static_cast<double>(ns - t.origin_ns) * 1e-6; };
+  out << "kind,who,begin_ms,end_ms,cpu_ms,count,helped\n";
+  char buffer[160];
+  for (const Line& l : lines) {
+    char cpu[32] = "";
+    if (l.cpu_ns >= 0) std::snprintf(cpu, sizeof cpu, "%.3f", static_cast<double>(l.cpu_ns) * 1e-6);
+    std::snprintf(buffer, sizeof buffer, "%s,%s,%.3f,%.3f,%s,%" PRIu64 ",%" PRIu64 "\n", l.kind, l.who.c_str(),
+                  ms(l.begin_ns), ms(l.end_ns), cpu, l.count, l.helped);
+    out << buffer;
+  }
+}
+
+}  // namespace jali::bench
