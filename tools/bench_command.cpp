@@ -85,6 +85,7 @@ int run_bench_command(int argc, char** argv) {
                           "largest stream count with zero drops and no deadline miss outside a platform stall (real time)");
   app.add_flag("--strict-misses", s.strict_misses, "--find-capacity: count every deadline miss, platform stalls too");
   app.add_flag("--in-phase", s.in_phase, "every stream plays the material from the same instant (default: stream i plays it from i/N of an utterance in, so the streams also end one after another)");
+  app.add_option("--stagger", s.stagger, "real time: spread the simulated devices' start instants over one block period (block, the default), one frame period (frame: voices started at unrelated times) or not at all (none: one device)")->check(CLI::IsMember({"block", "frame", "none"}));
   app.add_option("--capacity-limit", capacity_limit, "upper bound of the capacity search")->check(CLI::Range(1, 65536));
   app.add_option("--capacity-trials", s.capacity_trials, "--find-capacity: a stream count passes only if each of K trials does (default 1)")->check(CLI::Range(1, 100));
   auto* sw = app.add_option("--sweep-latency", sweep, "comma-separated look-aheads (ms): fidelity vs the offline render")->excludes(fc);

@@ -59,7 +59,7 @@ nlohmann::json to_json(const BenchResult& r) {
                    {"deadline_ms", s.deadline_ms}, {"aligner_lag_ms", s.aligner_lag_ms},
                    {"block", s.block}, {"feeder_tick_ms", s.feeder_tick_ms}, {"steal_after_ms", s.steal_after_ms},
                    {"hold_cpu_ms", s.hold_cpu_ms}, {"hold_every_ms", s.hold_every_ms}, {"cpu_latency_us", s.cpu_latency_us},
-                   {"rt_priority", s.realtime_priority}, {"in_phase", s.in_phase}, {"capacity_trials", s.capacity_trials}, {"material", r.material},
+                   {"rt_priority", s.realtime_priority}, {"in_phase", s.in_phase}, {"stagger", s.stagger}, {"capacity_trials", s.capacity_trials}, {"material", r.material},
                    {"cores", std::thread::hardware_concurrency()}};
   if (r.traced) {
     const TraceSummary& t = r.trace;
@@ -81,6 +81,10 @@ std::string format_table(const BenchResult& r) {
        (s.realtime ? "real time" : "as fast as possible (--max)") + ", " + fmt("%.0f Hz, %.0f fps, L %.0f ms, D %.1f ms, ", s.rate, s.fps, s.latency_ms, s.deadline_ms) +
        "profile " + s.profile + "\n  material: " + r.material +
        (s.streams > 1 ? (s.in_phase ? ", every stream in step" : ", stream i plays it from i/N of an utterance in") : "") +
+       (s.streams > 1 && s.realtime ? (s.stagger == "none"   ? "; one device: every block at the same instant"
+                                      : s.stagger == "frame" ? "; devices started over one frame period"
+                                                             : "; devices started over one block period")
+                                    : "") +
        "\n  threads: " + r.scheduling + "\n";
   o += "                              p50       p90       p99     p99.9       max\n";
   const auto& c = r.compute_us;

@@ -104,6 +104,8 @@ void validate(const BenchSettings& s) {
   if (!(s.steal_after_ms >= 0.0 && s.steal_after_ms <= 1000.0)) throw InputError("--steal-after must be in 0..1000 ms");
   if (!(s.feeder_tick_ms >= 0.0 && s.feeder_tick_ms <= 100.0)) throw InputError("--feeder-tick must be in 0..100 ms");
   if (s.realtime_priority < 0 || s.realtime_priority > 99) throw InputError("--rt-priority must be in 0..99");
+  if (s.stagger != "block" && s.stagger != "frame" && s.stagger != "none")
+    throw InputError("--stagger must be block, frame or none, not '" + s.stagger + "'");
   if (s.cpu_latency_us < -1 || s.cpu_latency_us > 100000) throw InputError("--cpu-latency must be in 0..100000 us, or -1 for no request");
 }
 
@@ -224,6 +226,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   rc.realtime = s.realtime;
   rc.block_frames = s.block;
   rc.tick_seconds = s.feeder_tick_ms / 1000.0;
+  rc.stagger_seconds = s.stagger == "frame" ? 1.0 / s.fps : s.stagger == "none" ? 0.0 : -1.0;
   rc.realtime_priority = s.realtime_priority > 0 && s.realtime ? std::min(99, s.realtime_priority + 1) : 0;
   // --max measures throughput: let the feeder run up to half a second ahead of each stream's
   // worker, so one doorbell hands over ~94 blocks instead of ~4 and the figure is the

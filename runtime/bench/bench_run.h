@@ -52,6 +52,12 @@ struct BenchSettings {
   // Every stream plays the material from the same instant (worst case: their load bursts
   // coincide). Default: stream i plays it from i / N of an utterance in (bench::phase_streams).
   bool in_phase = false;
+  // Real time: how the simulated devices' start instants are spread (ReplayConfig::stagger_seconds).
+  // "block" (default): over one block period: independent devices, but every stream's frames
+  // fall due within two block periods of each other, the hardest case for the workers short of
+  // one device. "frame": over one frame period (1/fps), as voices started at unrelated times.
+  // "none": one device for all: every stream's blocks arrive at the same instant.
+  std::string stagger = "block";
   // Non-empty: the run's passes, feeder ticks, misses and stalls are written there as CSV
   // (bench::write_trace_csv) and summarised in BenchResult::trace. One run only.
   std::string trace_path;

@@ -18,6 +18,7 @@ ReplayFeeder::ReplayFeeder(std::vector<ReplayStream> streams, ReplayConfig confi
   if (!(config.max_ahead_seconds > 0.0)) throw std::invalid_argument("replay: max_ahead_seconds must be > 0");
   if (!(config.tick_seconds >= 0.0 && config.tick_seconds < 1.0))
     throw std::invalid_argument("replay: tick_seconds must be in [0, 1)");
+  if (!(config.stagger_seconds < 1.0)) throw std::invalid_argument("replay: stagger_seconds must be < 1");
   const std::size_t n = streams.size();
   for (std::size_t i = 0; i < n; ++i) {
     const ReplayStream& s = streams[i];
@@ -38,9 +39,10 @@ ReplayFeeder::ReplayFeeder(std::vector<ReplayStream> streams, ReplayConfig confi
     }
     // An aligner emits in order; keep release points monotone so the FIFO holds exactly.
     for (std::size_t k = 1; k < c.release.size(); ++k) c.release[k] = std::max(c.release[k], c.release[k - 1]);
-    if (config.realtime && config.stagger && n > 1) {
-      const double block_ns = 1e9 * static_cast<double>(config.block_frames) / rate;
-      c.offset_ns = static_cast<std::int64_t>(block_ns * static_cast<double>(i) / static_cast<double>(n));
+    if (config.realtime && n > 1) {
+      const double span_ns = config.stagger_seconds < 0.0 ? 1e9 * static_cast<double>(config.block_frames) / rate
+                                                           : 1e9 * config.stagger_seconds;
+      c.offset_ns = static_cast<std::int64_t>(span_ns * static_cast<double>(i) / static_cast<double>(n));
     }
     cursors_.push_back(std::move(c));
   }

@@ -4,7 +4,8 @@
 //
 //   realtime = true: block j of a stream is pushed when its last sample would have been
 //     recorded (wall start + offset + (j+1)·block/rate, offsets staggering the streams evenly
-//     over one block period, as independent devices would be). A full ring drops (counted).
+//     over stagger_seconds: one block period by default, as independent devices would be; 0
+//     for one shared device). A full ring drops (counted).
 //   realtime = false (as fast as possible): the same blocks and the same release points, but the
 //     feeder waits (for the workers to mark the streams they drained) while more than
 //     max_ahead_seconds of a stream's audio is unconsumed: backpressure instead of drops, and
@@ -56,7 +57,11 @@ struct ReplayConfig {
   bool realtime = false;
   std::size_t block_frames = 256;    // samples per pushed block (a typical device period)
   double max_ahead_seconds = 0.02;   // as fast as possible: unconsumed audio per stream at most
-  bool stagger = true;               // realtime: spread the streams' block instants
+  // realtime: the streams' start instants are spread evenly over this span; < 0 = one block
+  // period (independent devices: their block instants differ, their frame instants fall within
+  // two block periods); 1/fps spreads the frame instants too (voices started at unrelated
+  // times); 0 = none (every stream on one device: blocks and frames at the same instants).
+  double stagger_seconds = -1.0;
   // realtime: the feeder wakes at most once per tick and pushes every block due by then (each
   // stamped with its push time, so lateness shows as latency, never hides). 0: one wake per
   // block instant, as independent devices would; hundreds of simulated devices then cost the

@@ -141,6 +141,43 @@ TEST_CASE("real-time replay gives the same frames as as-fast-as-possible, with m
               s.latency_p99_ns * 1e-6, s.latency_max_ns * 1e-6, static_cast<unsigned long long>(s.deadline_misses));
 }
 
+TEST_CASE("real-time replay: unstaggered devices push every stream's block at one instant, staggered ones do not, "
+          "with the same frames", "[engine][realtime-pacing]") {
+  const Utterance u = load_utterance("festival_slt_question");
+  RunOptions one_device;
+  one_device.latency = 0.02;
+  one_device.realtime = true;
+  one_device.streams = 4;
+  one_device.workers = 2;
+  one_device.stagger = 0.0;
+  RunOptions spread = one_device;
+  spread.stagger = 0.05;  // stream i starts 12.5 ms after stream i - 1
+  for (const RunOptions& options : {one_device, spread}) {
+    INFO("stagger " << options.stagger << " s");
+    const EngineRun run = run_engine(u, options);
+    std::size_t frames = 0, same_instant = 0;
+    for (int i = 1; i < options.streams; ++i) {
+      CHECK(max_abs_diff(run.frames[0], run.frames[static_cast<std::size_t>(i)]) == 0.0);
+      REQUIRE(run.frames[static_cast<std::size_t>(i)].size() == run.frames[0].size());
+      // The frames the end of input flushes carry each stream's own end stamp (a clock read per
+      // stream): only those released by audio blocks are compared.
+      const std::int64_t end_stamp = run.frames[0].back().audio_arrival_ns;
+      for (std::size_t k = 0; k < run.frames[0].size(); ++k) {
+        if (run.frames[0][k].audio_arrival_ns == end_stamp) continue;
+        ++frames;
+        if (run.frames[static_cast<std::size_t>(i)][k].audio_arrival_ns == run.frames[0][k].audio_arrival_ns) ++same_instant;
+      }
+    }
+    REQUIRE(frames > 0);
+    // One device: one wake pushes every stream's block, all with that wake's stamp. Staggered by
+    // 12.5 ms a stream, only a wake held up for as long could push two streams' blocks together.
+    if (options.stagger == 0.0)
+      CHECK(same_instant == frames);
+    else
+      CHECK(same_instant < frames / 2);
+  }
+}
+
 TEST_CASE("in real time a stream is served when a block releases a frame, not for every block, with the same frames",
           "[engine][realtime-pacing]") {
   // 256-sample blocks at 48 kHz and 60 fps: 3.1 blocks per frame. The blocks between two

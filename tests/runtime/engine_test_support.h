@@ -103,6 +103,7 @@ struct RunOptions {
   double fps = 60.0;
   double feeder_tick = 0.0;  // seconds (ReplayConfig::tick_seconds)
   int priority = 0;          // SCHED_FIFO: workers at this, feeder one above (0: normal)
+  double stagger = -1.0;     // seconds (ReplayConfig::stagger_seconds; < 0: one block period)
 };
 
 // Replays `u` into `options.streams` identical streams and collects their frames.
@@ -134,6 +135,7 @@ inline EngineRun run_engine(const Utterance& u, const RunOptions& options) {
   rc.realtime = options.realtime;
   rc.block_frames = options.block;
   rc.tick_seconds = options.feeder_tick;
+  rc.stagger_seconds = options.stagger;
   rc.realtime_priority = options.priority > 0 ? options.priority + 1 : 0;
   engine::ReplayFeeder feeder(std::move(replay), rc);
   e.start();

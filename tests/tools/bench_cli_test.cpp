@@ -85,6 +85,7 @@ TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema
   CHECK(s["feeder_tick_ms"] == 0.5);
   CHECK(s["steal_after_ms"] == 0.5);
   CHECK(s["cpu_latency_us"] == 0);
+  CHECK(s["stagger"] == "block");
   // What the scheduler granted (SCHED_FIFO where permitted, else normal and why), and the CPU
   // latency QoS request held during the run (granted as root, else refused and why).
   CHECK(j["scheduling"].is_string());
@@ -207,6 +208,25 @@ TEST_CASE("bench: --trace writes the run's passes, feeder ticks, misses and stal
   CHECK(kinds["stall"] == std::min<std::uint64_t>(j["platform"]["stalls"].get<std::uint64_t>(), 4096 * j["settings"]["cores"].get<std::uint64_t>()));
   CHECK(workers == std::set<std::string>{"work0", "work1"});
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("bench: --stagger frame and none are run, reported, and an unknown one refused", "[devices_and_ports]") {
+  for (const std::string stagger : {"frame", "none"}) {
+    INFO(stagger);
+    const auto r = jali::test::run_jali("bench --streams 3 --seconds 1 --json --stagger " + stagger);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    const json j = json::parse(r.out);
+    CHECK(j["settings"]["stagger"] == stagger);
+    CHECK(j["frames"].get<std::uint64_t>() > 0);
+    CHECK(j["drops"] == 0);
+  }
+  const auto table = jali::test::run_jali("bench --streams 3 --seconds 1 --stagger frame");
+  REQUIRE(table.exit_code == 0);
+  CHECK(table.out.find("devices started over one frame period") != std::string::npos);
+  const auto bad = jali::test::run_jali("bench --seconds 1 --stagger sideways");
+  CHECK(bad.exit_code != 0);
+  CHECK(bad.err.find("--stagger") != std::string::npos);
 }
 
 TEST_CASE("bench: --trace is refused where it cannot be written and with more than one run") {
