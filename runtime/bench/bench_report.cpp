@@ -67,7 +67,8 @@ nlohmann::json to_json(const BenchResult& r) {
     j["trace"] = {{"passes", t.passes}, {"feeder_ticks", t.ticks}, {"misses", t.misses},
                   {"not_recorded", t.not_recorded}, {"bursts", t.bursts}, {"largest_burst", t.largest_burst},
                   {"bursts_in_stall", t.bursts_in_stall}, {"bursts_worker_off_cpu", t.bursts_worker_off_cpu},
-                  {"bursts_slow_feeder_tick", t.bursts_slow_feeder_tick}, {"bursts_unexplained", t.bursts_unexplained},
+                  {"bursts_slow_feeder_tick", t.bursts_slow_feeder_tick},
+                  {"bursts_slow_services", t.bursts_slow_services}, {"service_cpu_median_us", t.service_cpu_median_ns * 1e-3}, {"bursts_unexplained", t.bursts_unexplained},
                   {"longest_off_cpu_pass_ms", static_cast<double>(t.longest_off_cpu_pass_ns) * 1e-6},
                   {"longest_feeder_tick_ms", static_cast<double>(t.longest_feeder_tick_ns) * 1e-6}};
   }
@@ -129,11 +130,13 @@ std::string format_table(const BenchResult& r) {
     auto n = [](std::uint64_t v) { return static_cast<double>(v); };
     o += "  trace: " + s.trace_path + fmt(": %.0f passes, %.0f feeder ticks, %.0f misses kept (%.0f records past the logs' capacity)\n",
                                           n(t.passes), n(t.ticks), n(t.misses), n(t.not_recorded));
-    o += fmt("    misses in %.0f burst(s), the largest %.0f; first overlap: a platform stall %.0f, a worker pass off its CPU %.0f,",
+    o += fmt("    misses in %.0f burst(s), the largest %.0f; bursts overlapping a platform stall %.0f, a worker pass off its CPU >= D/4 %.0f,",
              n(t.bursts), n(t.largest_burst), n(t.bursts_in_stall), n(t.bursts_worker_off_cpu)) +
-         fmt(" a feeder tick > D/4 %.0f, none %.0f\n", n(t.bursts_slow_feeder_tick), n(t.bursts_unexplained));
-    o += fmt("    longest time a pass was off its CPU %.3f ms; longest feeder tick %.3f ms\n",
-             static_cast<double>(t.longest_off_cpu_pass_ns) * 1e-6, static_cast<double>(t.longest_feeder_tick_ns) * 1e-6);
+         fmt(" a feeder tick >= D/4 %.0f, services at >= 2x the median CPU %.0f, none of these %.0f\n", n(t.bursts_slow_feeder_tick),
+             n(t.bursts_slow_services), n(t.bursts_unexplained));
+    o += fmt("    longest time a pass was off its CPU %.3f ms; longest feeder tick %.3f ms; median CPU per service %.1f us\n",
+             static_cast<double>(t.longest_off_cpu_pass_ns) * 1e-6, static_cast<double>(t.longest_feeder_tick_ns) * 1e-6,
+             t.service_cpu_median_ns * 1e-3);
   }
   return o;
 }

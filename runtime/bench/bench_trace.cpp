@@ -17,16 +17,29 @@ bool overlaps(std::int64_t begin, std::int64_t end, const Window& w) noexcept {
   return begin <= w.end_ns && end >= w.begin_ns;
 }
 
-// A pass of some worker over `w`, at least `min_wall` long, charged less than half its wall time.
-bool off_cpu_pass_over(const BenchTrace& t, const Window& w, std::int64_t min_wall) noexcept {
+// A pass of some worker over `w` that was off its CPU (wall time not charged) for `min_off` or more.
+bool off_cpu_pass_over(const BenchTrace& t, const Window& w, std::int64_t min_off) noexcept {
   for (const engine::WorkerTrace& worker : t.workers) {
     // One worker's passes follow each other: sorted by begin and by end alike.
     auto it = std::lower_bound(worker.passes.begin(), worker.passes.end(), w.begin_ns,
                                [](const engine::PassRecord& p, std::int64_t x) { return p.end_ns < x; });
     for (; it != worker.passes.end() && it->begin_ns <= w.end_ns; ++it) {
-      const std::int64_t wall = it->end_ns - it->begin_ns;
-      if (wall >= min_wall && 2 * it->cpu_ns < wall) return true;
+      if (it->end_ns - it->begin_ns - it->cpu_ns >= min_off) return true;
     }
+  }
+  return false;
+}
+
+// A pass of some worker over `w` that ran at least `min_cpu` on its CPU at `min_per_service` or
+// more per stream served.
+bool slow_services_over(const BenchTrace& t, const Window& w, std::int64_t min_cpu, double min_per_service) noexcept {
+  for (const engine::WorkerTrace& worker : t.workers) {
+    auto it = std::lower_bound(worker.passes.begin(), worker.passes.end(), w.begin_ns,
+                               [](const engine::PassRecord& p, std::int64_t x) { return p.end_ns < x; });
+    for (; it != worker.passes.end() && it->begin_ns <= w.end_ns; ++it)
+      if (it->services > 0 && it->cpu_ns >= min_cpu &&
+          static_cast<double>(it->cpu_ns) / it->services >= min_per_service)
+        return true;
   }
   return false;
 }
@@ -47,6 +60,16 @@ TraceSummary summarise_trace(const BenchTrace& t, std::int64_t deadline_ns) {
   s.not_recorded = t.ticks_over;
   for (const engine::FeederTick& k : t.ticks) s.longest_feeder_tick_ns = std::max(s.longest_feeder_tick_ns, k.end_ns - k.begin_ns);
   const std::int64_t quarter = deadline_ns / 4;
+  std::vector<double> per_service;  // CPU ns per stream served, each pass that served any
+  for (const engine::WorkerTrace& w : t.workers)
+    for (const engine::PassRecord& p : w.passes)
+      if (p.services > 0) per_service.push_back(static_cast<double>(p.cpu_ns) / p.services);
+  if (!per_service.empty()) {
+    auto middle = per_service.begin() + static_cast<std::ptrdiff_t>(per_service.size() / 2);
+    std::nth_element(per_service.begin(), middle, per_service.end());
+    s.service_cpu_median_ns = *middle;
+  }
+  const double slow_service = kSlowServiceFactor * s.service_cpu_median_ns;
   for (const engine::WorkerTrace& w : t.workers) {
     s.passes += w.passes.size();
     s.misses += w.misses.size();
@@ -68,14 +91,17 @@ TraceSummary summarise_trace(const BenchTrace& t, std::int64_t deadline_ns) {
       ++s.bursts;
       s.largest_burst = std::max<std::uint64_t>(s.largest_burst, j - i);
       const rt::MissWindow whole{window.begin_ns, window.end_ns};
-      if (rt::explained_by_stalls(std::span<const rt::MissWindow>(&whole, 1), t.stalls) > 0)
-        ++s.bursts_in_stall;
-      else if (off_cpu_pass_over(t, window, quarter))
-        ++s.bursts_worker_off_cpu;
-      else if (slow_tick_over(t, window, quarter))
-        ++s.bursts_slow_feeder_tick;
-      else
-        ++s.bursts_unexplained;
+      const bool stall = rt::explained_by_stalls(std::span<const rt::MissWindow>(&whole, 1), t.stalls) > 0;
+      const bool off_cpu = off_cpu_pass_over(t, window, quarter);
+      // A slow tick up to a deadline before the arrivals counts too: the blocks it pushed late
+      // (stamped when pushed) come due together, and the next tick's stamp starts the window.
+      const bool slow_tick = slow_tick_over(t, Window{window.begin_ns - deadline_ns, window.end_ns}, quarter);
+      const bool slow = s.service_cpu_median_ns > 0.0 && slow_services_over(t, window, quarter, slow_service);
+      s.bursts_in_stall += stall;
+      s.bursts_worker_off_cpu += off_cpu;
+      s.bursts_slow_feeder_tick += slow_tick;
+      s.bursts_slow_services += slow;
+      s.bursts_unexplained += !(stall || off_cpu || slow_tick || slow);
       i = j;
     }
   }

@@ -4,10 +4,15 @@
 // replay feeder's ticks (the simulated devices' pushes), the deadline misses each worker emitted
 // and the platform probe's stalls, all on the steady clock.
 //
-// summarise_trace() groups each worker's misses into bursts and names, for each burst, the first
-// of these that overlaps it: a platform stall (the probe was held too), a pass of the worker
-// that ran on its CPU for less than half its wall time (the thread lost its CPU mid-pass), a
-// feeder tick longer than a quarter of the deadline (the devices' thread held a CPU), or none.
+// summarise_trace() groups each worker's misses into bursts and counts the bursts that overlap
+// each of: a platform stall or its recovery (the probe was held too); a pass of any worker that
+// was off its CPU (wall time not charged to it) for a quarter of the deadline or more; a feeder
+// tick of a quarter of the deadline or more, from a deadline before the burst's first arrival
+// on (the simulated devices' thread, above the workers, held a CPU, and the blocks it pushed
+// late come due together); a pass of any worker that ran a quarter of the deadline on its CPU
+// at kSlowServiceFactor times the run's median CPU time per stream served or more (the same work
+// ran slower: a host that slows the vCPU without stopping it, which the probe does not see).
+// A burst may count under several; `bursts_unexplained` overlaps none.
 // It is a reading aid, not proof: overlapping is not causing. write_trace_csv() writes every
 // record, one per line, for a closer look.
 //
@@ -37,17 +42,21 @@ struct TraceSummary {
   std::uint64_t not_recorded = 0;  // passes, ticks and misses past their logs' capacity
   std::uint64_t bursts = 0;   // runs of one worker's misses less than kBurstGap apart
   std::uint64_t largest_burst = 0;  // misses
-  // Bursts by the first overlap found, in this order; they add up to `bursts`.
+  // Bursts overlapping each (see above; not exclusive), and those overlapping none.
   std::uint64_t bursts_in_stall = 0;
   std::uint64_t bursts_worker_off_cpu = 0;
   std::uint64_t bursts_slow_feeder_tick = 0;
+  std::uint64_t bursts_slow_services = 0;
   std::uint64_t bursts_unexplained = 0;
-  std::int64_t longest_off_cpu_pass_ns = 0;  // wall - cpu of the worst pass, any worker
+  std::int64_t longest_off_cpu_pass_ns = 0;  // the most wall time a pass was not charged, any worker
   std::int64_t longest_feeder_tick_ns = 0;
+  double service_cpu_median_ns = 0.0;  // per pass: CPU time / streams served; the median
 };
 
 // Misses of one worker whose emissions are closer than this belong to one burst.
 inline constexpr std::int64_t kBurstGapNs = 1'000'000;
+// A pass whose services cost this many times the run's median is a slow one.
+inline constexpr double kSlowServiceFactor = 2.0;
 
 TraceSummary summarise_trace(const BenchTrace& trace, std::int64_t deadline_ns);
 

@@ -1,6 +1,6 @@
 // bench::summarise_trace and write_trace_csv on a hand-made trace: misses grouped into bursts per
-// worker and each burst named by the first overlap found (stall, off-CPU pass, slow feeder
-// tick, none); the CSV has every record, sorted, in ms since the origin.
+// worker, each burst counted under what overlaps it (stall, off-CPU pass, slow feeder tick, or
+// none); the CSV has every record, sorted, in ms since the origin.
 #include <catch2/catch.hpp>
 
 #include <sstream>
@@ -52,7 +52,7 @@ bench::BenchTrace example() {
 }
 }  // namespace
 
-TEST_CASE("a trace summary groups each worker's misses into bursts and names the first overlap", "[bench][trace]") {
+TEST_CASE("a trace summary groups each worker's misses into bursts and counts what overlaps them", "[bench][trace]") {
   const bench::TraceSummary s = bench::summarise_trace(example(), kDeadline);
   CHECK(s.passes == 200);
   CHECK(s.ticks == 999);
@@ -63,7 +63,9 @@ TEST_CASE("a trace summary groups each worker's misses into bursts and names the
   CHECK(s.bursts_in_stall == 1);
   CHECK(s.bursts_worker_off_cpu == 1);
   CHECK(s.bursts_slow_feeder_tick == 1);
+  CHECK(s.bursts_slow_services == 0);
   CHECK(s.bursts_unexplained == 1);
+  CHECK(s.service_cpu_median_ns == Approx(25'000.0));
   CHECK(s.longest_off_cpu_pass_ns == 900'000);
   CHECK(s.longest_feeder_tick_ns == 1'000'000);
 }
@@ -78,6 +80,51 @@ TEST_CASE("a trace summary does not blame what is shorter than a quarter of the 
   CHECK(s.bursts_worker_off_cpu == 0);
   CHECK(s.bursts_slow_feeder_tick == 0);
   CHECK(s.bursts_unexplained == 3);
+}
+
+TEST_CASE("a trace summary counts a burst under every overlap, and a slow tick just before its arrivals",
+          "[bench][trace]") {
+  bench::BenchTrace t;
+  t.origin_ns = kOrigin;
+  t.workers.resize(2);
+  // The feeder ran 3 ms and ended just before the next tick stamped the burst's blocks; worker 1
+  // was off its CPU for 2 ms of a pass meanwhile.
+  t.ticks.push_back({at(497.0), at(500.1), 300});
+  t.ticks.push_back({at(500.2), at(500.25), 200});
+  t.workers[1].passes.push_back({at(499.5), at(502.5), 1'000'000, 150, 40});
+  for (double ms : {502.3, 502.5}) t.workers[0].misses.push_back({at(500.2), at(ms)});
+  const bench::TraceSummary s = bench::summarise_trace(t, kDeadline);
+  CHECK(s.bursts == 1);
+  CHECK(s.bursts_in_stall == 0);
+  CHECK(s.bursts_worker_off_cpu == 1);
+  CHECK(s.bursts_slow_feeder_tick == 1);
+  CHECK(s.bursts_unexplained == 0);
+  // More than a deadline before the arrivals, the same tick is not counted.
+  t.ticks[0] = {at(494.0), at(498.1), 300};
+  t.workers[1].passes.clear();
+  const bench::TraceSummary later = bench::summarise_trace(t, kDeadline);
+  CHECK(later.bursts_slow_feeder_tick == 0);
+  CHECK(later.bursts_unexplained == 1);
+}
+
+TEST_CASE("a trace summary counts a burst during a pass whose services cost twice the median", "[bench][trace]") {
+  bench::BenchTrace t;
+  t.origin_ns = kOrigin;
+  t.workers.resize(1);
+  auto& w = t.workers[0];
+  // Passes of 10 us per service, then one on its CPU throughout at 33 us per service.
+  for (double ms = 0; ms < 600; ms += 5) w.passes.push_back({at(ms), at(ms + 0.04), 40'000, 4, 0});
+  w.passes.push_back({at(600.0), at(601.0), 1'000'000, 30, 0});
+  w.misses.push_back({at(598.5), at(600.9)});
+  const bench::TraceSummary s = bench::summarise_trace(t, kDeadline);
+  CHECK(s.service_cpu_median_ns == Approx(10'000.0));
+  CHECK(s.bursts == 1);
+  CHECK(s.bursts_slow_services == 1);
+  CHECK(s.bursts_worker_off_cpu == 0);
+  CHECK(s.bursts_unexplained == 0);
+  // The same pass at 15 us per service (under twice the median) explains nothing.
+  w.passes.back().services = 66;
+  CHECK(bench::summarise_trace(t, kDeadline).bursts_unexplained == 1);
 }
 
 TEST_CASE("a trace summary counts what the logs could not keep", "[bench][trace]") {

@@ -187,9 +187,11 @@ TEST_CASE("bench: --trace writes the run's passes, feeder ticks, misses and stal
   CHECK(t["feeder_ticks"].get<std::uint64_t>() > 0);
   CHECK(t["misses"] == j["deadline_misses"]);
   CHECK(t["bursts"].get<std::uint64_t>() <= t["misses"].get<std::uint64_t>());
-  CHECK(t["bursts_in_stall"].get<std::uint64_t>() + t["bursts_worker_off_cpu"].get<std::uint64_t>() +
-            t["bursts_slow_feeder_tick"].get<std::uint64_t>() + t["bursts_unexplained"].get<std::uint64_t>() ==
-        t["bursts"].get<std::uint64_t>());
+  // A burst counts under every overlap it has, or as unexplained: never more of either than bursts.
+  for (const char* k : {"bursts_in_stall", "bursts_worker_off_cpu", "bursts_slow_feeder_tick", "bursts_slow_services",
+                        "bursts_unexplained"})
+    CHECK(t[k].get<std::uint64_t>() <= t["bursts"].get<std::uint64_t>());
+  CHECK(t["service_cpu_median_us"].get<double>() > 0.0);
   CHECK(t["longest_feeder_tick_ms"].get<double>() >= 0.0);
   std::ifstream in(path);
   std::string line;
