@@ -26,7 +26,7 @@ void append_frame_json(std::string& out, const Frame& f) {
   }
   // Two calls: the three instants at 20 digits each would overflow appendf's buffer.
   appendf(out, "},\"audio_arrival_ns\":%" PRId64 ",\"emit_ns\":%" PRId64, f.audio_arrival_ns, f.emit_ns);
-  appendf(out, ",\"present_ns\":%" PRId64 "}", f.present_ns);
+  appendf(out, ",\"present_ns\":%" PRId64 ",\"latency_us\":%" PRId32 "}", f.present_ns, f.latency_us);
 }
 
 JsonLinesSink::JsonLinesSink(const std::string& path) {

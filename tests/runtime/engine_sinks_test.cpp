@@ -36,6 +36,7 @@ Frame make_frame(std::uint32_t stream, std::uint64_t index) {
   f.audio_arrival_ns = 1000 + static_cast<std::int64_t>(index);
   f.emit_ns = 2000 + static_cast<std::int64_t>(index);
   f.present_ns = 3000 + static_cast<std::int64_t>(index);
+  f.latency_us = 40000;
   return f;
 }
 
@@ -246,6 +247,8 @@ TEST_CASE("JSON-lines sink writes one parseable object per frame with every fiel
     std::vector<Frame> frames{make_frame(2, 0), make_frame(2, 1), make_frame(3, 0), make_frame(3, 1)};
     // The widest instants (20 characters each) still make a whole line.
     frames[3].audio_arrival_ns = frames[3].emit_ns = frames[3].present_ns = INT64_MIN;
+    frames[3].latency_us = INT32_MIN;
+    frames[2].latency_us = -1;  // released without a look-ahead (offline)
     sink.write(frames);
     sink.close();
   }
@@ -265,7 +268,10 @@ TEST_CASE("JSON-lines sink writes one parseable object per frame with every fiel
   CHECK(rows[1]["emit_ns"] == f.emit_ns);
   CHECK(rows[1]["present_ns"] == f.present_ns);  // what the OSC time tag is made from
   CHECK(rows[2]["stream"] == 3);
+  CHECK(rows[1]["latency_us"] == 40000);  // the look-ahead the frame was released with
+  CHECK(rows[2]["latency_us"] == -1);
   CHECK(rows[3]["present_ns"] == INT64_MIN);
+  CHECK(rows[3]["latency_us"] == INT32_MIN);
   std::filesystem::remove_all(dir);
 }
 
