@@ -192,6 +192,11 @@ std::string format_compare(const nlohmann::json& cur, const nlohmann::json& base
     if (cur.value(key, 0) != base.value(key, 0))
       o += std::string("  note: ") + key + " differ (" + std::to_string(cur.value(key, 0)) + " vs " +
            std::to_string(base.value(key, 0)) + " in the baseline)\n";
+  // Settings that differ (a changed look-ahead, stagger or mode) make a ratio mean something else.
+  if (cur.contains("settings") && base.contains("settings") && cur["settings"].is_object() && base["settings"].is_object())
+    for (const auto& [key, value] : cur["settings"].items())
+      if (key != "trace" && base["settings"].contains(key) && base["settings"][key] != value)
+        o += "  note: settings." + key + " differ (" + value.dump() + " vs " + base["settings"][key].dump() + " in the baseline)\n";
   for (const Item& it : kItems) {
     const std::string name = it.group ? std::string(it.group) + "." + it.key : std::string(it.key);
     double a = 0, b = 0;

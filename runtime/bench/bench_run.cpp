@@ -173,6 +173,8 @@ HdrHistogram probe_compute(const BenchMaterial& m, const BenchSettings& s) {
 
 BenchResult run_bench(const BenchSettings& s) {
   validate(s);
+  // An unwritable trace fails now, not after the material is loaded and probed.
+  if (!s.trace_path.empty() && !std::ofstream(s.trace_path)) throw InputError("--trace: cannot write " + s.trace_path);
   const BenchMaterial m = load(s);
   const HdrHistogram compute = probe_compute(m, s);
   return run_bench(s, m, compute);
@@ -195,8 +197,8 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   ec.realtime_priority = s.realtime ? s.realtime_priority : 0;
   ec.steal_after_seconds = s.steal_after_ms / 1000.0;
   ec.pin_workers = s.hold_cpu_ms > 0.0;
-  // A trace keeps every pass and tick of a run of the expected length (a few thousand passes per
-  // worker-second at most), up to a bound; later ones are counted.
+  // A trace keeps the passes of a run of the expected length (up to 20 000 per worker-second:
+  // real-time workers make a few thousand), up to a bound; later ones are counted.
   std::ofstream trace_file;
   if (!s.trace_path.empty()) {
     trace_file.open(s.trace_path);
@@ -233,7 +235,8 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   // pipeline's cost, not a thread ping-pong per 20 ms (the 1 s ring holds it).
   if (!s.realtime) rc.max_ahead_seconds = kMaxModeAheadSeconds;
   if (!s.trace_path.empty()) {
-    const double ticks_per_second = s.feeder_tick_ms > 0.0 ? 1000.0 / s.feeder_tick_ms : s.streams * s.rate / static_cast<double>(s.block);
+    const double ticks_per_second =
+        s.feeder_tick_ms > 0.0 ? 1000.0 / s.feeder_tick_ms : static_cast<double>(s.streams) * s.rate / static_cast<double>(s.block);
     rc.tick_trace_capacity = std::min<std::size_t>(kTraceCapacityLimit, static_cast<std::size_t>((s.seconds + 1.0) * ticks_per_second) + 1000);
   }
   engine::ReplayFeeder feeder(std::move(replay), rc);
@@ -291,6 +294,8 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   r.wall_seconds = std::chrono::duration<double>(t1 - t0).count();
   r.cpu_seconds = cpu_seconds_now() - cpu0;
   if (!finished) std::fprintf(stderr, "jali bench: warning: the run did not finish in time; figures cover what ran\n");
+  // Before the trace is copied and formatted: a traced run's peak is the run's, logs included.
+  r.peak_rss_mb = peak_rss_mb();
   if (trace_file.is_open()) {
     BenchTrace trace;
     trace.origin_ns = origin_ns;
@@ -298,6 +303,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
     trace.ticks.assign(feeder.ticks().events().begin(), feeder.ticks().events().end());
     trace.ticks_over = feeder.ticks().over();
     trace.stalls = probe.stalls();
+    trace.stalls_over = probe.stall_count() - probe.stalls().size();
     r.traced = true;
     r.trace = summarise_trace(trace, static_cast<std::int64_t>(std::llround(s.deadline_ms * 1e6)));
     write_trace_csv(trace, trace_file);
@@ -321,7 +327,6 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   r.realtime_factor = r.wall_seconds > 0 ? r.audio_seconds / r.wall_seconds / used : 0.0;
   r.cpu_percent = r.wall_seconds > 0 ? 100.0 * r.cpu_seconds / r.wall_seconds : 0.0;
   r.cpu_realtime_factor = r.cpu_seconds > 0 ? r.audio_seconds / r.cpu_seconds : 0.0;
-  r.peak_rss_mb = peak_rss_mb();
   return r;
 }
 

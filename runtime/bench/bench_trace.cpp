@@ -57,7 +57,7 @@ bool slow_tick_over(const BenchTrace& t, const Window& w, std::int64_t min_lengt
 TraceSummary summarise_trace(const BenchTrace& t, std::int64_t deadline_ns) {
   TraceSummary s;
   s.ticks = t.ticks.size();
-  s.not_recorded = t.ticks_over;
+  s.not_recorded = t.ticks_over + t.stalls_over;
   for (const engine::FeederTick& k : t.ticks) s.longest_feeder_tick_ns = std::max(s.longest_feeder_tick_ns, k.end_ns - k.begin_ns);
   const std::int64_t quarter = deadline_ns / 4;
   std::vector<double> per_service;  // CPU ns per stream served, each pass that served any

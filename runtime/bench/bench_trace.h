@@ -33,13 +33,14 @@ struct BenchTrace {
   std::vector<engine::FeederTick> ticks;
   std::uint64_t ticks_over = 0;  // ticks beyond the recorded ones
   std::vector<rt::PlatformStall> stalls;
+  std::uint64_t stalls_over = 0;  // stalls the probe counted but did not keep
 };
 
 struct TraceSummary {
   std::uint64_t passes = 0;   // recorded, all workers
   std::uint64_t ticks = 0;
   std::uint64_t misses = 0;   // recorded (a worker keeps engine::Worker::kMissLog)
-  std::uint64_t not_recorded = 0;  // passes, ticks and misses past their logs' capacity
+  std::uint64_t not_recorded = 0;  // passes, ticks, misses and stalls past their logs' capacity
   std::uint64_t bursts = 0;   // runs of one worker's misses less than kBurstGap apart
   std::uint64_t largest_burst = 0;  // misses
   // Bursts overlapping each (see above; not exclusive), and those overlapping none.

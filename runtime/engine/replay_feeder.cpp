@@ -18,7 +18,7 @@ ReplayFeeder::ReplayFeeder(std::vector<ReplayStream> streams, ReplayConfig confi
   if (!(config.max_ahead_seconds > 0.0)) throw std::invalid_argument("replay: max_ahead_seconds must be > 0");
   if (!(config.tick_seconds >= 0.0 && config.tick_seconds < 1.0))
     throw std::invalid_argument("replay: tick_seconds must be in [0, 1)");
-  if (!(config.stagger_seconds < 1.0)) throw std::invalid_argument("replay: stagger_seconds must be < 1");
+  if (!(config.stagger_seconds <= 1.0)) throw std::invalid_argument("replay: stagger_seconds must be at most 1 s");
   const std::size_t n = streams.size();
   for (std::size_t i = 0; i < n; ++i) {
     const ReplayStream& s = streams[i];

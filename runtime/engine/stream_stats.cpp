@@ -61,7 +61,7 @@ std::string format_stats_line(const StreamStats& s) {
                 s.phonemes_accepted, s.phonemes_rejected, s.phonemes_late);
   std::string line = buf;
   // Late phonemes are the look-ahead's price, not a fault: say so where there are any.
-  if (s.phonemes_late > 0) line += " (known only after frames their onsets shape were out: a longer look-ahead shows more of them)";
+  if (s.phonemes_late > 0) line += " (arrived after frames they shape were released; a longer look-ahead leaves fewer)";
   // Live controls only when a stream had any, so a stream without them prints what it always did.
   if (s.controls_applied > 0 || s.controls_rejected > 0 || s.controls_dropped > 0) {
     std::snprintf(buf, sizeof buf, "; controls %" PRIu64 " applied, %" PRIu64 " rejected, %" PRIu64 " dropped",

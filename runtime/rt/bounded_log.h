@@ -1,8 +1,9 @@
 #pragma once
 // A fixed-capacity record of events, written by one thread and read after it is joined: the
 // real-time threads' trace (worker passes, feeder ticks, deadline misses). All memory is taken
-// at construction; push() never allocates, locks or blocks. A full log keeps the first
-// `capacity` events and counts the rest, so what is kept is a prefix, never a sample.
+// and written once at construction (so no page is first touched, and faulted in, by a push);
+// push() never allocates, locks or blocks. A full log keeps the first `capacity` events and
+// counts the rest, so what is kept is a prefix, never a sample.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -15,7 +16,10 @@ class BoundedLog {
  public:
   BoundedLog() = default;
   // Control thread. 0: a log that keeps nothing (every push is counted as over).
-  explicit BoundedLog(std::size_t capacity) { events_.reserve(capacity); }
+  explicit BoundedLog(std::size_t capacity) {
+    events_.resize(capacity);  // writes every page here, on the control thread
+    events_.clear();           // keeps the capacity
+  }
 
   // Writer thread. False: the log is full; the event was counted, not kept.
   bool push(const Event& e) noexcept {

@@ -132,7 +132,8 @@ TEST_CASE("a trace summary counts what the logs could not keep", "[bench][trace]
   t.workers[0].passes_over = 5;
   t.workers[1].misses_over = 2;
   t.ticks_over = 1;
-  CHECK(bench::summarise_trace(t, kDeadline).not_recorded == 8);
+  t.stalls_over = 3;
+  CHECK(bench::summarise_trace(t, kDeadline).not_recorded == 11);
   const bench::TraceSummary empty = bench::summarise_trace(bench::BenchTrace{}, kDeadline);
   CHECK(empty.bursts == 0);
   CHECK(empty.passes == 0);

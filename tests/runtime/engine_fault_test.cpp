@@ -160,6 +160,19 @@ TEST_CASE("bursts of late, out-of-order and duplicate phonemes are counted, and 
               sink.check(0).max_step);
 }
 
+TEST_CASE("the exit line says what late phonemes are when there are any", "[engine][fault]") {
+  engine::StreamStats s;
+  s.phonemes_accepted = 22;
+  s.phonemes_late = 19;
+  const std::string late = engine::format_stats_line(s);
+  CHECK(late.find("22 accepted, 0 rejected, 19 late (arrived after frames they shape were released; "
+                  "a longer look-ahead leaves fewer)") != std::string::npos);
+  s.phonemes_late = 0;
+  const std::string none = engine::format_stats_line(s);
+  CHECK(none.find("0 rejected, 0 late") != std::string::npos);
+  CHECK(none.find("arrived after") == std::string::npos);
+}
+
 TEST_CASE("a stalled sink loses its own frames (counted), other sinks and the deadline are unaffected",
           "[engine][fault]") {
   const Utterance u = load_utterance("festival_kal_bilabial");

@@ -20,8 +20,8 @@ TEST_CASE("audio thread and engine worker neither allocate, free nor lock after 
           "[engine][realtime]") {
   REQUIRE((rt::installed_probes() & rt::kAllocationProbe) != 0);
   REQUIRE((rt::installed_probes() & rt::kLockProbe) != 0);
-  // 0: no pass trace; 64: a trace that fills within the warm-up, so the measured part counts
-  // passes past the capacity; 1 << 16: one that keeps every pass.
+  // 0: no pass trace; 64: a trace that fills during the run (an utterance takes ~100 passes or
+  // more), so passes past its capacity are counted; 1 << 16: one that keeps every pass.
   const std::size_t trace_capacity = GENERATE(std::size_t{0}, std::size_t{64}, std::size_t{1} << 16);
   for (const std::string& name : {std::string("festival_slt_question"), std::string("human_alsa_front_left")}) {
     INFO(name << ", pass trace capacity " << trace_capacity);

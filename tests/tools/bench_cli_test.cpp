@@ -311,6 +311,16 @@ TEST_CASE("bench: --compare ratios and verdicts") {
   CHECK(out.find("x2.000  better") != std::string::npos);   // realtime factor doubled
   CHECK(out.find("streams differ") != std::string::npos);
   CHECK(out.find("compute_us.p999") != std::string::npos);  // missing: listed
+  CHECK(out.find("note: settings") == std::string::npos);   // neither has settings
+  // Settings that differ are noted (a trace file's name is not a setting of the run).
+  json cur_set = cur, base_set = base;
+  cur_set["settings"] = {{"stagger", "frame"}, {"latency_ms", 40.0}, {"trace", "a.csv"}, {"mode", "realtime"}};
+  base_set["settings"] = {{"stagger", "block"}, {"latency_ms", 40.0}, {"trace", "b.csv"}};
+  const std::string noted = jali::bench::format_compare(cur_set, base_set);
+  CHECK(noted.find("note: settings.stagger differ (\"frame\" vs \"block\" in the baseline)") != std::string::npos);
+  CHECK(noted.find("settings.latency_ms") == std::string::npos);
+  CHECK(noted.find("settings.trace") == std::string::npos);
+  CHECK(noted.find("settings.mode") == std::string::npos);  // not in the baseline: nothing to compare
   CHECK_THROWS_AS(jali::bench::format_compare(cur, json::array()), jali::InputError);
 }
 
