@@ -231,16 +231,6 @@ TEST_CASE("bench: --stagger frame and none are run, reported, and an unknown one
   CHECK(bad.err.find("--stagger") != std::string::npos);
 }
 
-TEST_CASE("bench: --trace is refused where it cannot be written and with more than one run") {
-  auto r = jali::test::run_jali("bench --seconds 1 --trace /nonexistent/dir/trace.csv");
-  CHECK(r.exit_code != 0);
-  CHECK(r.err.find("--trace") != std::string::npos);
-  r = jali::test::run_jali("bench --find-capacity --trace /tmp/jali-trace-refused.csv");
-  CHECK(r.exit_code != 0);
-  r = jali::test::run_jali("bench --sweep-latency 0,40 --trace /tmp/jali-trace-refused.csv");
-  CHECK(r.exit_code != 0);
-}
-
 TEST_CASE("bench: bad input is refused with a message") {
   auto r = jali::test::run_jali("bench --sweep-latency 0,abc");
   CHECK(r.exit_code != 0);
@@ -256,6 +246,15 @@ TEST_CASE("bench: bad input is refused with a message") {
   r = jali::test::run_jali("bench --cpu-latency -2 --seconds 1");
   CHECK(r.exit_code != 0);
   CHECK(r.err.find("--cpu-latency") != std::string::npos);
+  // A trace that cannot be written, and a trace of more than one run.
+  for (const char* args : {"bench --seconds 1 --trace /nonexistent/dir/trace.csv",
+                           "bench --find-capacity --trace /tmp/jali-trace-refused.csv",
+                           "bench --sweep-latency 0,40 --trace /tmp/jali-trace-refused.csv"}) {
+    INFO(args);
+    r = jali::test::run_jali(args);
+    CHECK(r.exit_code != 0);
+    CHECK(r.err.find("--trace") != std::string::npos);
+  }
 }
 
 TEST_CASE("bench: --cpu-latency -1 runs without a CPU latency request and says so", "[devices_and_ports]") {
