@@ -13,42 +13,26 @@ struct Window {
   std::int64_t begin_ns, end_ns;
 };
 
-bool overlaps(std::int64_t begin, std::int64_t end, const Window& w) noexcept {
-  return begin <= w.end_ns && end >= w.begin_ns;
-}
-
-// A pass of some worker over `w` that was off its CPU (wall time not charged) for `min_off` or more.
-bool off_cpu_pass_over(const BenchTrace& t, const Window& w, std::int64_t min_off) noexcept {
-  for (const engine::WorkerTrace& worker : t.workers) {
-    // One worker's passes follow each other: sorted by begin and by end alike.
-    auto it = std::lower_bound(worker.passes.begin(), worker.passes.end(), w.begin_ns,
-                               [](const engine::PassRecord& p, std::int64_t x) { return p.end_ns < x; });
-    for (; it != worker.passes.end() && it->begin_ns <= w.end_ns; ++it) {
-      if (it->end_ns - it->begin_ns - it->cpu_ns >= min_off) return true;
-    }
-  }
-  return false;
-}
-
-// A pass of some worker over `w` that ran at least `min_cpu` on its CPU at `min_per_service` or
-// more per stream served.
-bool slow_services_over(const BenchTrace& t, const Window& w, std::int64_t min_cpu, double min_per_service) noexcept {
+// True if some worker's pass overlapping `w` satisfies `test`. One worker's passes follow each
+// other, so they are sorted by end as well as by begin: the search starts at the first to end
+// within the window.
+template <class Test>
+bool any_pass_over(const BenchTrace& t, const Window& w, Test test) noexcept {
   for (const engine::WorkerTrace& worker : t.workers) {
     auto it = std::lower_bound(worker.passes.begin(), worker.passes.end(), w.begin_ns,
                                [](const engine::PassRecord& p, std::int64_t x) { return p.end_ns < x; });
     for (; it != worker.passes.end() && it->begin_ns <= w.end_ns; ++it)
-      if (it->services > 0 && it->cpu_ns >= min_cpu &&
-          static_cast<double>(it->cpu_ns) / it->services >= min_per_service)
-        return true;
+      if (test(*it)) return true;
   }
   return false;
 }
 
+// A feeder tick overlapping `w`, at least `min_length` long (ticks follow each other too).
 bool slow_tick_over(const BenchTrace& t, const Window& w, std::int64_t min_length) noexcept {
   auto it = std::lower_bound(t.ticks.begin(), t.ticks.end(), w.begin_ns,
                              [](const engine::FeederTick& k, std::int64_t x) { return k.end_ns < x; });
   for (; it != t.ticks.end() && it->begin_ns <= w.end_ns; ++it)
-    if (it->end_ns - it->begin_ns >= min_length && overlaps(it->begin_ns, it->end_ns, w)) return true;
+    if (it->end_ns - it->begin_ns >= min_length) return true;
   return false;
 }
 
@@ -92,11 +76,18 @@ TraceSummary summarise_trace(const BenchTrace& t, std::int64_t deadline_ns) {
       s.largest_burst = std::max<std::uint64_t>(s.largest_burst, j - i);
       const rt::MissWindow whole{window.begin_ns, window.end_ns};
       const bool stall = rt::explained_by_stalls(std::span<const rt::MissWindow>(&whole, 1), t.stalls) > 0;
-      const bool off_cpu = off_cpu_pass_over(t, window, quarter);
+      // A pass off its CPU (wall time not charged to it) for a quarter of the deadline or more.
+      const bool off_cpu =
+          any_pass_over(t, window, [&](const engine::PassRecord& p) { return p.end_ns - p.begin_ns - p.cpu_ns >= quarter; });
       // A slow tick up to a deadline before the arrivals counts too: the blocks it pushed late
       // (stamped when pushed) come due together, and the next tick's stamp starts the window.
       const bool slow_tick = slow_tick_over(t, Window{window.begin_ns - deadline_ns, window.end_ns}, quarter);
-      const bool slow = s.service_cpu_median_ns > 0.0 && slow_services_over(t, window, quarter, slow_service);
+      // A pass that ran a quarter of the deadline on its CPU at kSlowServiceFactor x the median
+      // per stream served or more.
+      const bool slow = s.service_cpu_median_ns > 0.0 && any_pass_over(t, window, [&](const engine::PassRecord& p) {
+                          return p.services > 0 && p.cpu_ns >= quarter &&
+                                 static_cast<double>(p.cpu_ns) / p.services >= slow_service;
+                        });
       s.bursts_in_stall += stall;
       s.bursts_worker_off_cpu += off_cpu;
       s.bursts_slow_feeder_tick += slow_tick;
