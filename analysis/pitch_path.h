@@ -6,6 +6,7 @@
 // With lookahead >= the length over which Praat's paths merge, the result equals Praat's
 // whole-sound path; flush() decides the remaining frames from the last frame, as Praat.
 // Sized at construction; push/flush are noexcept and never allocate.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -43,18 +44,25 @@ class PitchPath {
   bool flush(PitchDecision& decided) noexcept;
 
  private:
+  // What the path keeps of a frame: its candidates' frequencies and their best scores.
   struct Node {
-    PitchCandidates c;
+    int count = 0;
+    double frequency[kMaxPitchCandidates];
     double delta[kMaxPitchCandidates];
-    int psi[kMaxPitchCandidates];
   };
-  Node& node(std::int64_t k) noexcept { return nodes_[static_cast<std::size_t>(k) % nodes_.size()]; }
+  using BackPointers = std::array<std::uint8_t, kMaxPitchCandidates>;  // psi: best predecessor
+  static_assert(kMaxPitchCandidates <= 256, "a back-pointer is one byte");
+  std::size_t slot(std::int64_t k) const noexcept { return static_cast<std::size_t>(k) & (nodes_.size() - 1); }
   PitchDecision decide(std::int64_t k) noexcept;
   bool voiced(double f) const noexcept { return f > 0.0 && f < config_.ceiling_hz; }
 
   PitchPathConfig config_;
   double jump_cost_ = 0.0, vuv_cost_ = 0.0;
+  // Rings of a power-of-two size. The back-pointers sit apart from the nodes, a row of bytes
+  // each: decide() walks back through `lookahead` of them on a stream's cold state, and reads
+  // a few cache lines instead of one per frame.
   std::vector<Node> nodes_;
+  std::vector<BackPointers> psi_;
   std::int64_t pushed_ = 0;   // frames pushed
   std::int64_t decided_ = 0;  // frames decided
 };
