@@ -1,7 +1,7 @@
 #pragma once
-// Writing a command's result: to stdout for "-" (or an empty path), otherwise atomically —
-// the text goes to a temporary file beside the target, which is renamed over it only once
-// complete, so an error never leaves a half-written output file behind.
+// Writing a command's result: to stdout for "-" (or an empty path), otherwise atomically
+// through a StagedFile — the text goes to a temporary file beside the target, which is renamed
+// over it only once complete, so an error never leaves a half-written output file behind.
 #include <string>
 #include <string_view>
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "runtime/sinks/frame_sink.h"
-#include "runtime/sinks/staged_file.h"
+#include "runtime/export/staged_file.h"
 
 namespace jali::sinks {
 

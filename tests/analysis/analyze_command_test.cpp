@@ -181,7 +181,7 @@ TEST_CASE("jali analyze errors name the file and leave the output untouched", "[
   }
   CHECK(run((d / "not_audio.wav").string() + " -o " + out.string(), d / "err") != 0);
   CHECK(slurp(out) == "previous content\n");
-  for (const auto& e : fs::directory_iterator(d)) CHECK(e.path().string().find(".partial") == std::string::npos);
+  for (const auto& e : fs::directory_iterator(d)) CHECK(e.path().string().find(".part") == std::string::npos);
   fs::remove_all(d);
 }
 
@@ -198,8 +198,8 @@ TEST_CASE("jali analyze: an output it cannot write is one error line naming it, 
     fs::path out;
     std::string says;
   };
-  for (const Case& c : {Case{nowhere, "cannot create the output file"},
-                        Case{a_dir, "cannot move the finished output into place"}}) {
+  for (const Case& c : {Case{nowhere, "cannot create output file: No such file or directory"},
+                        Case{a_dir, "cannot move output into place: Is a directory"}}) {
     CHECK(run(audio + " -o " + c.out.string(), d / "err") != 0);
     const std::string err = slurp(d / "err");
     INFO(err);

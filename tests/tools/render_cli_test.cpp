@@ -168,7 +168,8 @@ TEST_CASE("render bad input: one clear error line naming the file, exit != 0, no
     CHECK(r.err.find(c.must_name) != std::string::npos);
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);  // one line
     CHECK_FALSE(fs::exists(out));
-    CHECK_FALSE(fs::exists(out.string() + ".partial"));
+    for (const auto& e : fs::directory_iterator(out.parent_path()))  // nor the staged temporary ("<out>.part-<pid>")
+      CHECK(e.path().filename().string().rfind(out.filename().string() + ".part", 0) != 0);
   }
   fs::remove_all(dir);
 }

@@ -39,7 +39,8 @@ TEST_CASE("render --format tsv: the CSV's header and values, tab-separated", "[r
                           bad.string() + "'");
   CHECK(r.exit_code != 0);
   CHECK_FALSE(fs::exists(bad));
-  CHECK_FALSE(fs::exists(bad.string() + ".partial"));
+  for (const auto& e : fs::directory_iterator(dir))  // nor the staged temporary ("<out>.part-<pid>")
+    CHECK(e.path().filename().string().rfind(bad.filename().string() + ".part", 0) != 0);
   fs::remove_all(dir);
 }
 

@@ -1,4 +1,4 @@
-#include "runtime/sinks/staged_file.h"
+#include "runtime/export/staged_file.h"
 
 #include <unistd.h>
 
@@ -8,7 +8,7 @@
 
 #include "runtime/input_error.h"
 
-namespace jali::sinks {
+namespace jali {
 
 StagedFile::StagedFile(std::string path)
     : path_(std::move(path)), temp_path_(path_ + ".part-" + std::to_string(::getpid())) {
@@ -41,4 +41,4 @@ void StagedFile::commit() {
   committed_ = true;
 }
 
-}  // namespace jali::sinks
+}  // namespace jali

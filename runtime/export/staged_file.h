@@ -2,13 +2,14 @@
 // A file written incrementally and committed atomically: text is appended to a temporary file
 // beside the target ("<path>.part-<pid>"), which is renamed over the target only by commit().
 // Destroyed uncommitted (an error, a crash path), the temporary is removed: a reader never sees
-// a half-written output (DESIGN §7). Sink thread only; may block; throws InputError naming the
-// path when the file cannot be created, written or renamed.
+// a half-written output (DESIGN §7). The file sinks and every command's output (write_output)
+// go through it. May block (never on a real-time thread); throws InputError naming the path
+// when the file cannot be created, written or renamed.
 #include <cstdio>
 #include <string>
 #include <string_view>
 
-namespace jali::sinks {
+namespace jali {
 
 class StagedFile {
  public:
@@ -29,4 +30,4 @@ class StagedFile {
   bool committed_ = false;
 };
 
-}  // namespace jali::sinks
+}  // namespace jali
