@@ -14,9 +14,11 @@ presets=${JALI_TEST_PRESETS:-"default asan tsan"}
 export LSAN_OPTIONS="suppressions=$PWD/tools/scripts/lsan.supp:print_suppressions=0"
 jobs=$(nproc)
 
-# A real JACK server (dummy driver: no sound card needed) for the audio-device tests.
+# A real JACK server (dummy driver: no sound card needed) for the audio-device tests, a fresh
+# one for each suite: a server that had run through one suite and the next build was once seen
+# (session 13, in CI) losing half of a player client's periods with no xrun reported, failing
+# the capture tests until it was restarted. Its log: build/jackd-<preset>.log.
 source tools/scripts/jack-dummy.sh
-start_jack_dummy
 
 status=0
 passed=0
@@ -33,10 +35,12 @@ for preset in $presets; do
   filter=()
   [ "$preset" = tsan ] && filter=(-L '^(runtime|net|speech)$')
   log=build/ctest-$preset.log
+  JALI_JACKD_LOG=$PWD/build/jackd-$preset.log start_jack_dummy
   set +e
   ctest --preset "$preset" -j "$jobs" "${filter[@]}" 2>&1 | tee "$log"
   rc=${PIPESTATUS[0]}
   set -e
+  stop_jack_dummy
   [ "$rc" -eq 0 ] || status=1
   # "100% tests passed, 0 tests failed out of 207"
   summary=$(grep -E 'tests passed, [0-9]+ tests? failed out of [0-9]+' "$log" | tail -1)
