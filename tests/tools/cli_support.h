@@ -36,6 +36,14 @@ inline std::filesystem::path temp_dir(const std::string& name) {
   return dir;
 }
 
+// True if a staged temporary of `target` (StagedFile's "<target>.part-<pid>") is left beside it.
+inline bool staged_temporary_left(const std::filesystem::path& target) {
+  const std::string prefix = target.filename().string() + ".part";
+  for (const auto& e : std::filesystem::directory_iterator(target.parent_path()))
+    if (e.path().filename().string().rfind(prefix, 0) == 0) return true;
+  return false;
+}
+
 // Runs `jali <args>` (args already quoted as needed) and captures stdout and stderr.
 inline CommandResult run_jali(const std::string& args) {
   static int counter = 0;

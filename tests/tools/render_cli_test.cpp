@@ -168,8 +168,7 @@ TEST_CASE("render bad input: one clear error line naming the file, exit != 0, no
     CHECK(r.err.find(c.must_name) != std::string::npos);
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);  // one line
     CHECK_FALSE(fs::exists(out));
-    for (const auto& e : fs::directory_iterator(out.parent_path()))  // nor the staged temporary ("<out>.part-<pid>")
-      CHECK(e.path().filename().string().rfind(out.filename().string() + ".part", 0) != 0);
+    CHECK_FALSE(jali::test::staged_temporary_left(out));
   }
   fs::remove_all(dir);
 }

@@ -39,8 +39,7 @@ TEST_CASE("render --format tsv: the CSV's header and values, tab-separated", "[r
                           bad.string() + "'");
   CHECK(r.exit_code != 0);
   CHECK_FALSE(fs::exists(bad));
-  for (const auto& e : fs::directory_iterator(dir))  // nor the staged temporary ("<out>.part-<pid>")
-    CHECK(e.path().filename().string().rfind(bad.filename().string() + ".part", 0) != 0);
+  CHECK_FALSE(jali::test::staged_temporary_left(bad));
   fs::remove_all(dir);
 }
 

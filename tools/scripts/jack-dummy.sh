@@ -23,12 +23,9 @@ start_jack_dummy() {
 
 stop_jack_dummy() {
   [ -n "${JALI_JACKD_PID:-}" ] || return 0
+  # jackd releases its socket and shared memory on SIGTERM before it exits: once waited for,
+  # the next start_jack_dummy finds no server.
   kill "$JALI_JACKD_PID" 2>/dev/null || true
   wait "$JALI_JACKD_PID" 2>/dev/null || true
   JALI_JACKD_PID=
-  # Gone once no client can reach it (its socket and shared memory are released on exit).
-  for _ in $(seq 50); do
-    jack_lsp >/dev/null 2>&1 || return 0
-    sleep 0.1
-  done
 }
