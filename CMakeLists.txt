@@ -1,8 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
 project(jali-rt VERSION 0.1.0 LANGUAGES C CXX)
 
-# One library per top-level folder; the folder tree is the dependency graph:
-#   tools -> runtime -> {analysis, coarticulation, net};  net -> coarticulation (frame types)
+# One library per folder (docs/architecture.md); which folder may include which is written
+# once, in cmake/include_rules.txt, and checked by the include_rules test.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -34,8 +34,6 @@ find_package(CLI11 REQUIRED)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(PORTAUDIO REQUIRED IMPORTED_TARGET portaudio-2.0)
 pkg_check_modules(RTAUDIO REQUIRED IMPORTED_TARGET rtaudio)
-pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)
-pkg_check_modules(JACK REQUIRED IMPORTED_TARGET jack)
 pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
 # Debian's pocketsphinx.pc names /usr/include/sphinxbase, which the multiarch sphinxbase package
 # moved; keep only the include directories that exist.

@@ -7,7 +7,7 @@
 //  * frame k describes the sound centred at t_k = k * step (seconds of media time).
 #include <cstdint>
 
-#include "coarticulation/media_time.h"
+#include "coarticulation/vocabulary/media_time.h"
 
 namespace jali {
 

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "coarticulation/phoneme_classes.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
 #include "jali_map.h"
 
 namespace jali {

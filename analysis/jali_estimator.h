@@ -23,7 +23,7 @@
 #include <span>
 #include <vector>
 
-#include "coarticulation/phoneme.h"
+#include "coarticulation/vocabulary/phoneme.h"
 #include "feature_frame.h"
 #include "phoneme_measurer.h"
 #include "running_stats.h"

@@ -1,5 +1,5 @@
-# jali_library(<name> <folder> [RECURSE]): one static library per top-level folder, its
-# sources globbed so that adding a file (one concept per file) needs no CMake edit.
+# jali_library(<name> <folder> [RECURSE]): one static library per folder, its sources globbed
+# so that adding a file (one concept per file) needs no CMake edit.
 # A folder that so far holds only headers becomes an INTERFACE library.
 function(jali_library name folder)
   if("RECURSE" IN_LIST ARGN)

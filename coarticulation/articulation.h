@@ -5,9 +5,9 @@
 // drains them into caller-provided spans; the frame sampler and the curve builder consume them.
 #include <cstdint>
 
-#include "coarticulation/media_time.h"
-#include "coarticulation/phoneme.h"
-#include "coarticulation/viseme.h"
+#include "coarticulation/vocabulary/media_time.h"
+#include "coarticulation/vocabulary/phoneme.h"
+#include "coarticulation/vocabulary/viseme.h"
 
 namespace jali {
 

@@ -1,6 +1,6 @@
 #pragma once
 // One solver and one frame sampler wired together: the driver both the live engine and the
-// offline render use (STYLE habit 6: one solver, two drivers). push() feeds the solver and moves
+// offline render use (one solver, two drivers). push() feeds the solver and moves
 // everything it finalizes into the sampler; sample() reports whether the frame is final.
 // Same real-time contract as its parts: allocation only in the constructor.
 //

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "coarticulation/phoneme_classes.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
 
 namespace jali {
 

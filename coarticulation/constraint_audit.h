@@ -12,8 +12,8 @@
 #include <span>
 #include <vector>
 
-#include "coarticulation/frame.h"
-#include "coarticulation/phoneme.h"
+#include "coarticulation/vocabulary/frame.h"
+#include "coarticulation/vocabulary/phoneme.h"
 #include "coarticulation/viseme_table.h"
 
 namespace jali {

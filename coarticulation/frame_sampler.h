@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "coarticulation/articulation.h"
-#include "coarticulation/frame.h"
+#include "coarticulation/vocabulary/frame.h"
 #include "coarticulation/model_params.h"
 #include "coarticulation/motion_curve.h"
 #include "coarticulation/viseme_table.h"

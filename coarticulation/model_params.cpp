@@ -8,7 +8,7 @@
 #include <string>
 
 #include "coarticulation/notation.h"
-#include "coarticulation/phoneme_classes.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
 #include "coarticulation/table_text.h"
 #include "onsets_tsv.h"
 

@@ -1,12 +1,12 @@
 #pragma once
-// Parameters of the co-articulation model (paper §4.2; DESIGN §5.3-5.5), with units, ranges and
+// Parameters of the co-articulation model (paper §4.2; docs/model.md), with units, ranges and
 // defaults. Configuration-time only: validate() throws std::invalid_argument naming the field;
 // the solver and sampler take a validated copy and never change it.
 #include <array>
 #include <limits>
 #include <string_view>
 
-#include "coarticulation/phoneme.h"
+#include "coarticulation/vocabulary/phoneme.h"
 
 namespace jali {
 
@@ -26,7 +26,7 @@ struct OnsetTable {
 };
 
 struct ModelParams {
-  // Amplitude (§4.2 "Amplitude", convention 1/2; DESIGN §5.3), viseme power 0..1.
+  // Amplitude (§4.2 "Amplitude", convention 1/2; docs/model.md), viseme power 0..1.
   // Defaults: the Appendix A.1 walkthrough (stressed 10/10, normal 7/10) and the §4.2 text's
   // 3 (of 10) for the phonemes of a de-stressed word.
   float power_stressed = 1.0f;     // lexically stressed vowel of a normal word
@@ -67,7 +67,7 @@ struct ModelParams {
   // Throws std::invalid_argument naming the first field out of range.
   void validate() const;
   // The longest lead any articulation can have before its sound (max of every onset): the
-  // model part of the streaming horizon H (DESIGN §3).
+  // model part of the streaming horizon H (docs/engine.md).
   double max_onset() const;
   // The onset of phoneme p after a phoneme of class `prev_is_pause` / `prev_is_vowel`.
   double onset_for(Phoneme p, bool prev_is_pause, bool prev_is_vowel) const;

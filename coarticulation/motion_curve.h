@@ -1,5 +1,5 @@
 #pragma once
-// Speech motion curves (paper §4.2 "Speech Motion Curves"; DESIGN §5.5).
+// Speech motion curves (paper §4.2 "Speech Motion Curves"; docs/model.md).
 //
 // Every ARTICULATE becomes a Pulse on its viseme's channel: 0 at start - onset, apex `power` at
 // start, held to start + sustain_fraction (end - start), back to 0 `offset` later (the decay
@@ -23,8 +23,8 @@
 #include <vector>
 
 #include "coarticulation/articulation.h"
-#include "coarticulation/frame.h"
-#include "coarticulation/media_time.h"
+#include "coarticulation/vocabulary/frame.h"
+#include "coarticulation/vocabulary/media_time.h"
 #include "coarticulation/model_params.h"
 #include "coarticulation/viseme_table.h"
 

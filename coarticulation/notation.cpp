@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "arpabet_tsv.h"
-#include "coarticulation/phoneme_classes.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
 #include "coarticulation/table_text.h"
 #include "espeak_tsv.h"
 #include "ipa_tsv.h"

@@ -1,17 +1,17 @@
 #pragma once
-// Phoneme notations <-> our inventory (Apple notation, paper Table 4, plus ER; DESIGN §5.1).
+// Phoneme notations <-> our inventory (Apple notation, paper Table 4, plus ER; docs/model.md).
 // The mapping tables are data (data/arpabet.tsv, data/ipa.tsv, data/espeak.tsv), embedded at
 // build time and parsed once at first use (thread-safe static initialisation). Call these when
 // reading phoneme files or TTS output, not on a real-time thread: the first call allocates.
 //
 // Unknown label -> std::nullopt. Callers report it (file, place, label); nothing is ever mapped
-// to a default phoneme silently (STYLE habit 9).
+// to a default phoneme silently.
 #include <array>
 #include <optional>
 #include <string>
 #include <string_view>
 
-#include "coarticulation/phoneme.h"
+#include "coarticulation/vocabulary/phoneme.h"
 
 namespace jali {
 

@@ -1,5 +1,5 @@
 #pragma once
-// The offline render: the same incremental solver fed a whole file (STYLE habit 6), with
+// The offline render: the same incremental solver fed a whole file, with
 // everything it produced kept for writers (ARTICULATE lists, sparse keys, per-frame tables).
 // Configuration-time code: allocates freely.
 #include <span>

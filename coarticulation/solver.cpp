@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "coarticulation/phoneme_classes.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
 
 namespace jali {
 

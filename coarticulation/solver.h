@@ -19,7 +19,7 @@
 
 #include "coarticulation/articulation.h"
 #include "coarticulation/model_params.h"
-#include "coarticulation/phoneme.h"
+#include "coarticulation/vocabulary/phoneme.h"
 #include "coarticulation/viseme_table.h"
 
 namespace jali {

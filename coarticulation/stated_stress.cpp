@@ -3,7 +3,7 @@
 #include <array>
 #include <cstring>
 
-#include "coarticulation/phoneme_classes.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
 
 namespace jali {
 

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "coarticulation/notation.h"
-#include "coarticulation/phoneme_classes.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
 #include "coarticulation/table_text.h"
 #include "viseme_parts_tsv.h"
 #include "visemes_tsv.h"

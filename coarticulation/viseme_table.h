@@ -1,5 +1,5 @@
 #pragma once
-// The phoneme -> viseme map and each viseme's jaw / lip / tongue parts (DESIGN §5.2, paper §3.2),
+// The phoneme -> viseme map and each viseme's jaw / lip / tongue parts (docs/model.md, paper §3.2),
 // as data: the defaults are data/visemes.tsv and data/viseme_parts.tsv, embedded at build time;
 // a user's rig may bring its own table (VisemeTable::parse). Built at configuration time; after
 // that every query is a fixed-size array look-up (no allocation), safe on any thread.
@@ -7,8 +7,8 @@
 #include <optional>
 #include <string_view>
 
-#include "coarticulation/phoneme.h"
-#include "coarticulation/viseme.h"
+#include "coarticulation/vocabulary/phoneme.h"
+#include "coarticulation/vocabulary/viseme.h"
 
 namespace jali {
 

@@ -1,6 +1,6 @@
 #include "net/destinations.h"
 
-#include "net/input_error.h"
+#include "coarticulation/vocabulary/input_error.h"
 
 namespace jali::net {
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "coarticulation/frame.h"
+#include "coarticulation/vocabulary/frame.h"
 #include "net/osc_writer.h"
 #include "net/profile.h"
 #include "net/retarget_map.h"

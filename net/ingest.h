@@ -23,7 +23,7 @@
 #include <string_view>
 #include <variant>
 
-#include "coarticulation/phoneme.h"
+#include "coarticulation/vocabulary/phoneme.h"
 #include "net/spsc_queue.h"
 
 namespace jali::net {

@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "coarticulation/frame.h"
+#include "coarticulation/vocabulary/frame.h"
 #include "net/frame_encoder.h"
 #include "net/udp_socket.h"
 

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "net/input_error.h"
+#include "coarticulation/vocabulary/input_error.h"
 
 namespace jali::net {
 namespace {

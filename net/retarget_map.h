@@ -15,7 +15,7 @@
 #include <string_view>
 #include <vector>
 
-#include "coarticulation/frame.h"
+#include "coarticulation/vocabulary/frame.h"
 
 namespace jali::net {
 

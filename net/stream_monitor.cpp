@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "coarticulation/viseme.h"
+#include "coarticulation/vocabulary/viseme.h"
 #include "net/osc_reader.h"
 
 namespace jali::net {

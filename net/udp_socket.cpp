@@ -13,7 +13,7 @@
 #include <cstring>
 #include <utility>
 
-#include "net/input_error.h"
+#include "coarticulation/vocabulary/input_error.h"
 
 namespace jali::net {
 

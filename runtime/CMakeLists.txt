@@ -1,6 +1,10 @@
-# The engine: clocks, streams, threads, lock-free queues, latency budget, audio backends,
-# phoneme sources and frame sinks. Subfolders are globbed so each concept is one file.
-jali_library(jali_runtime ${CMAKE_CURRENT_SOURCE_DIR} RECURSE)
-target_link_libraries(jali_runtime ${JALI_LIB_SCOPE} jali_analysis jali_coarticulation jali_net moodycamel
-  nlohmann_json::nlohmann_json PkgConfig::SNDFILE PkgConfig::PORTAUDIO PkgConfig::RTAUDIO
-  PkgConfig::ESPEAK_NG pocketsphinx_deps Threads::Threads)
+# The runtime, one library per folder; cmake/include_rules.txt says which folder may include
+# which, and the include_rules test checks every include line against it.
+add_subdirectory(rt)
+add_subdirectory(pipeline)
+add_subdirectory(formats)
+add_subdirectory(audio)
+add_subdirectory(sinks)
+add_subdirectory(engine)
+add_subdirectory(speech)
+add_subdirectory(live)

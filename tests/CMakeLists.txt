@@ -8,6 +8,10 @@ target_link_libraries(jali_catch_main PUBLIC Catch2::Catch2)
 
 set(JALI_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
+add_library(jali_runtime_all INTERFACE)
+target_link_libraries(jali_runtime_all INTERFACE jali_bench jali_live jali_engine jali_speech jali_sinks
+  jali_audio jali_formats jali_pipeline jali_net jali_rt)
+
 # jali_test_suite(<exe> <folder> [LABELS threaded] [LOCK_TAGGED] LIBS lib...): each test is
 # labelled with its folder; the ThreadSanitizer pass of test.sh runs the suites marked threaded
 # (runtime, net).
@@ -45,25 +49,28 @@ function(jali_test_suite name dir)
 endfunction()
 
 jali_test_suite(coarticulation_tests coarticulation LIBS jali_coarticulation)
-jali_test_suite(analysis_tests analysis LIBS jali_analysis PkgConfig::SNDFILE)
-jali_test_suite(sources_tests sources LIBS jali_runtime)
+# The architecture: include lines against cmake/include_rules.txt.
+jali_test_suite(architecture_tests architecture)
+target_compile_definitions(architecture_tests PRIVATE JALI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+jali_test_suite(analysis_tests analysis LIBS jali_analysis jali_coarticulation kissfft::kissfft-float PkgConfig::SNDFILE)
+jali_test_suite(sources_tests sources LIBS jali_runtime_all)
 jali_test_suite(net_tests net LABELS threaded LIBS jali_net)
 # runtime_tests hosts a real JACK client (libjack) that plays audio into the capture tests.
 pkg_check_modules(JACK REQUIRED IMPORTED_TARGET jack)
-jali_test_suite(runtime_tests runtime LABELS threaded LIBS jali_runtime PkgConfig::JACK)
-jali_test_suite(speech_tests speech LABELS threaded LIBS jali_runtime)
+jali_test_suite(runtime_tests runtime LABELS threaded LIBS jali_runtime_all PkgConfig::JACK)
+jali_test_suite(speech_tests speech LABELS threaded LIBS jali_runtime_all)
 # The CLI tests: those that play into the JACK server, receive the CLI's frames on UDP ports or
 # run `jali bench` (SCHED_FIFO workers, a CPU held at SCHED_FIFO 99) are tagged
 # [devices_and_ports] and share the threaded suites' lock (an OscReceiver fails a test case not
 # tagged so, tools/osc_receiver.h); the file-only ones run free.
-jali_test_suite(tools_tests tools LOCK_TAGGED LIBS jali_runtime nlohmann_json::nlohmann_json PkgConfig::SNDFILE)
+jali_test_suite(tools_tests tools LOCK_TAGGED LIBS jali_runtime_all nlohmann_json::nlohmann_json PkgConfig::SNDFILE)
 
 if(JALI_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
   if(bench_srcs)
     add_executable(jali_microbench ${bench_srcs})
-    target_link_libraries(jali_microbench PRIVATE jali_runtime benchmark::benchmark benchmark::benchmark_main)
+    target_link_libraries(jali_microbench PRIVATE jali_runtime_all benchmark::benchmark benchmark::benchmark_main)
     target_compile_definitions(jali_microbench PRIVATE JALI_TEST_DATA="${JALI_TEST_DATA}")
   endif()
 endif()

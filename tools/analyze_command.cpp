@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "analysis/analyse_clip.h"
-#include "runtime/audio_file.h"
-#include "runtime/export/output_file.h"
-#include "runtime/input_error.h"
+#include "runtime/formats/audio_file.h"
+#include "runtime/formats/output_file.h"
+#include "coarticulation/vocabulary/input_error.h"
 #include "tools/command.h"
 
 namespace {

@@ -1,4 +1,4 @@
-// `jali bench`: latency and throughput of the real pipeline, from the command line (issue #7).
+// `jali bench`: latency and throughput of the real pipeline, from the command line.
 // Replays bundled speech (file replay -> audio ring -> engine workers -> OSC encoding -> UDP
 // sendto -> a loopback receiver it starts itself) and reports per-frame compute time, latency
 // beyond the look-ahead at the worker, at sendto and at the receiver, deadline misses, drops,
@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "runtime/bench/bench_report.h"
-#include "runtime/bench/bench_run.h"
-#include "runtime/input_error.h"
+#include "tools/bench/bench_report.h"
+#include "tools/bench/bench_run.h"
+#include "coarticulation/vocabulary/input_error.h"
 #include "tools/command.h"
 
 namespace {

@@ -8,14 +8,14 @@
 #include <map>
 #include <string>
 
-#include "runtime/audio_file.h"
-#include "runtime/export/csv_exporter.h"
-#include "runtime/export/json_exporter.h"
-#include "runtime/export/mel_exporter.h"
-#include "runtime/export/output_file.h"
-#include "runtime/offline_render.h"
-#include "runtime/sources/phoneme_file.h"
-#include "runtime/sources/text_decoding.h"
+#include "runtime/formats/audio_file.h"
+#include "runtime/formats/csv_exporter.h"
+#include "runtime/formats/json_exporter.h"
+#include "runtime/formats/mel_exporter.h"
+#include "runtime/formats/output_file.h"
+#include "runtime/pipeline/offline_render.h"
+#include "runtime/formats/phoneme_file.h"
+#include "runtime/formats/text_decoding.h"
 #include "runtime/speech/phone_alignment.h"
 #include "tools/command.h"
 
@@ -35,7 +35,7 @@ void print_summary(std::FILE* out, const jali::RenderResult& r, const std::strin
                r.jali_source.c_str(), r.ja_key_count, r.li_key_count, r.mean_ja, r.mean_li);
   if (r.hf_band_hz) {
     const auto [low, high] = *r.hf_band_hz;
-    // DESIGN §5.6: 8-20 kHz, or the highest band the sample rate allows, stated in the output.
+    // docs/analysis.md: 8-20 kHz, or the highest band the sample rate allows, stated in the output.
     const bool full = low == 8000.0 && high == 20000.0;
     std::fprintf(out, "hf band    %.1f - %.1f Hz (high-frequency intensity for LI; %s)\n", low, high,
                  full ? "8-20 kHz" : ("8-20 kHz does not fit " + std::to_string(clip.sample_rate) +

@@ -26,15 +26,15 @@
 #include <string>
 #include <vector>
 
-#include "runtime/audio_file.h"
+#include "runtime/formats/audio_file.h"
 #include "runtime/engine/engine.h"
 #include "runtime/engine/replay_feeder.h"
-#include "runtime/export/output_file.h"
-#include "runtime/input_error.h"
+#include "runtime/formats/output_file.h"
+#include "coarticulation/vocabulary/input_error.h"
 #include "runtime/sinks/csv_sink.h"
 #include "runtime/sinks/jsonl_sink.h"
 #include "runtime/sinks/memory_sink.h"
-#include "runtime/sources/phoneme_file.h"
+#include "runtime/formats/phoneme_file.h"
 #include "runtime/speech/pocketsphinx_recognizer.h"
 #include "runtime/speech/pocketsphinx_scoring.h"
 #include "coarticulation/notation.h"

@@ -17,7 +17,7 @@
 #include <thread>
 
 #include "runtime/audio/audio_source.h"
-#include "runtime/audio_file.h"
+#include "coarticulation/vocabulary/audio_clip.h"
 
 namespace jali::audio {
 

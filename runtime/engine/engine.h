@@ -1,6 +1,6 @@
 #pragma once
 // The streaming engine: many streams (voices), each owned by one of W worker threads, feeding
-// any number of frame sinks. DESIGN §4; docs/engine.md has the thread/queue diagram.
+// any number of frame sinks. docs/engine.md; docs/engine.md has the thread/queue diagram.
 //
 //   audio thread --SpscAudioRing (ring_seconds, drop+count)--> worker --(per sink) SPSC frame
 //   ingest thread --PhonemeQueue (phoneme_capacity, drop+count)-->     queue (drop+count)--> sink thread

@@ -6,7 +6,7 @@
 // Threads, bound and drops: BoundedQueue (bounded_queue.h).
 #include <cstdint>
 
-#include "coarticulation/phoneme.h"
+#include "coarticulation/vocabulary/phoneme.h"
 #include "runtime/engine/bounded_queue.h"
 
 namespace jali::engine {

@@ -36,7 +36,7 @@
 #include <memory>
 #include <vector>
 
-#include "runtime/engine/wakeup.h"
+#include "runtime/rt/wakeup.h"
 #include "runtime/rt/wall_clock.h"
 
 namespace jali::engine {

@@ -28,7 +28,7 @@
 #include <thread>
 #include <vector>
 
-#include "coarticulation/phoneme.h"
+#include "coarticulation/vocabulary/phoneme.h"
 #include "runtime/engine/stream_input.h"
 #include "runtime/engine/ready_streams.h"
 #include "runtime/rt/bounded_log.h"

@@ -2,7 +2,7 @@
 // Configuration of one stream (a voice / character) and of the engine as a whole.
 #include <cstddef>
 
-#include "runtime/voice_pipeline.h"
+#include "runtime/pipeline/voice_pipeline.h"
 
 namespace jali::engine {
 

@@ -26,13 +26,13 @@
 #include <cstdint>
 #include <span>
 
-#include "coarticulation/phoneme.h"
+#include "coarticulation/vocabulary/phoneme.h"
 #include "runtime/audio/audio_source.h"
 #include "runtime/engine/control_queue.h"
 #include "runtime/engine/phoneme_queue.h"
 #include "runtime/engine/stream_control.h"
 #include "runtime/engine/ready_streams.h"
-#include "runtime/engine/wakeup.h"
+#include "runtime/rt/wakeup.h"
 #include "runtime/rt/spsc_audio_ring.h"
 
 namespace jali::engine {

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "runtime/phonemes_ahead.h"
+#include "runtime/pipeline/phonemes_ahead.h"
 #include "runtime/rt/cpu_affinity.h"
 #include "runtime/rt/realtime_scope.h"
 #include "runtime/rt/thread_name.h"

@@ -33,12 +33,12 @@
 #include "runtime/engine/stream_input.h"
 #include "runtime/engine/stream_stats.h"
 #include "runtime/engine/worker_load.h"
-#include "runtime/engine/wakeup.h"
+#include "runtime/rt/wakeup.h"
 #include "runtime/rt/bounded_log.h"
 #include "runtime/rt/platform_stall_probe.h"
 #include "runtime/rt/stream_clock.h"
 #include "runtime/sinks/sink_runner.h"
-#include "runtime/voice_pipeline.h"
+#include "runtime/pipeline/voice_pipeline.h"
 
 namespace jali::engine {
 

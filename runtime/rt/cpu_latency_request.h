@@ -7,7 +7,7 @@
 // machine that is an exit to the host and back, after which the thread finds its caches cold.
 // This VM (cpuidle haltpoll, guest_halt_poll_ns=0) halts at once: 20 real-time streams on 2
 // workers cost 6.6 ms of worker CPU per stream-second halting, 3.3 polling; 400 streams 2.2
-// against 1.7 (docs/bench.md, session 7). cyclictest asks for 0 µs by default for the same
+// against 1.7 (docs/bench.md). cyclictest asks for 0 µs by default for the same
 // reason.
 //
 // Cost: idle CPUs spin while the request is held (power; on a VM, the host's CPU time), so it is

@@ -6,7 +6,7 @@
 // round again its pages have left the TLB and every block starts with page walks. In 2 MB pages
 // the same state takes a few TLB entries. Measured side by side at 300 real-time streams on 2
 // workers: worker CPU per stream-second 1.80/1.78/1.68 ms in 4 kB pages, 1.57/1.52/1.44 ms in
-// huge pages (docs/bench.md, session 5).
+// huge pages (docs/bench.md).
 //
 // How: the kernel's usual THP mode ("madvise") backs memory with huge pages only where a
 // program asks, and glibc asks for its heap when the tunable glibc.malloc.hugetlb=1 is set.

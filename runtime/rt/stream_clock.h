@@ -1,5 +1,5 @@
 #pragma once
-// A stream's clock: its sample counter is the media time (DESIGN §3), and it keeps the mapping
+// A stream's clock: its sample counter is the media time (docs/engine.md), and it keeps the mapping
 // from media time to wall time (steady_clock ns) and the accounting of gaps.
 //
 // Owned by the one thread that consumes the stream (the engine worker); not thread-safe, never
@@ -20,7 +20,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "coarticulation/media_time.h"
+#include "coarticulation/vocabulary/media_time.h"
 
 namespace jali::rt {
 

@@ -2,7 +2,7 @@
 
 #include <string_view>
 
-#include "runtime/export/csv_exporter.h"
+#include "runtime/formats/csv_exporter.h"
 
 namespace jali::sinks {
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "runtime/sinks/frame_sink.h"
-#include "runtime/export/staged_file.h"
+#include "runtime/formats/staged_file.h"
 
 namespace jali::sinks {
 

@@ -7,7 +7,7 @@
 // without ever delaying a frame of any stream; a stalled sink costs its own frames, nothing else.
 #include <span>
 
-#include "coarticulation/frame.h"
+#include "coarticulation/vocabulary/frame.h"
 
 namespace jali::sinks {
 

@@ -7,7 +7,7 @@
 //   MBP    ############ 1.00  Ah     ######------ 0.48  LNTD   #----------- 0.09  -
 #include <string>
 
-#include "coarticulation/frame.h"
+#include "coarticulation/vocabulary/frame.h"
 
 namespace jali::sinks {
 

@@ -2,7 +2,7 @@
 
 #include <bit>
 
-#include "runtime/engine/wakeup.h"
+#include "runtime/rt/wakeup.h"
 #include "runtime/rt/thread_name.h"
 #include "runtime/rt/thread_priority.h"
 

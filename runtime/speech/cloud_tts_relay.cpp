@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "coarticulation/function_words.h"
-#include "coarticulation/phoneme_classes.h"
-#include "runtime/input_error.h"
-#include "runtime/sources/phoneme_timeline.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
+#include "coarticulation/vocabulary/input_error.h"
+#include "runtime/formats/phoneme_timeline.h"
 #include "runtime/speech/cloud_tts_viseme_tables.h"
 
 namespace jali {

@@ -1,5 +1,5 @@
 #pragma once
-// Relays from cloud TTS (issue #6, part 3): the viseme timing a cloud voice returns beside its
+// Relays from cloud TTS: the viseme timing a cloud voice returns beside its
 // audio becomes phoneme class events (an AlignedSpeech, notation "azure-viseme" or
 // "polly-viseme"), so a character voiced by Azure or Polly gets JALI curves too.
 //
@@ -25,7 +25,7 @@
 #include <string>
 #include <string_view>
 
-#include "runtime/sources/aligned_speech.h"
+#include "coarticulation/vocabulary/aligned_speech.h"
 
 namespace jali {
 

@@ -1,14 +1,14 @@
 #pragma once
-// Cloud TTS viseme classes -> one representative phoneme of ours each (issue #6, part 3).
+// Cloud TTS viseme classes -> one representative phoneme of ours each.
 // A viseme event names a class of phonemes that look alike, not a phoneme; the JALI model needs
 // phonemes (classes, onsets, co-articulation rules), so each class is played as the phoneme
 // that stands for it: the one the vendor lists first, unless another member is what the JALI
-// viseme table (DESIGN §5.2) would show for most of the class. docs/tts.md has the tables with
+// viseme table (docs/model.md) would show for most of the class. docs/tts.md has the tables with
 // the reasons. Data, not logic: edit a row, not the relay code.
 #include <array>
 #include <string_view>
 
-#include "coarticulation/phoneme.h"
+#include "coarticulation/vocabulary/phoneme.h"
 
 namespace jali::cloud_tts {
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "runtime/phonemes_ahead.h"
+#include "runtime/pipeline/phonemes_ahead.h"
 
 namespace jali {
 

@@ -1,7 +1,7 @@
 #pragma once
 // A TTS character's face for one utterance: the synthesized audio and its phonemes through one
 // VoicePipeline, with full anticipation: every phoneme of the utterance is pushed before any of
-// its audio (TTS knows them before the sound plays, DESIGN §3). The whole utterance (phonemes
+// its audio (TTS knows them before the sound plays, docs/engine.md). The whole utterance (phonemes
 // and audio) exists before it plays, so the pipeline runs with unlimited look-ahead (latency =
 // offline: every frame final); `jali say` then emits each frame when the playback clock reaches
 // it. A look-ahead of 0 inside the pipeline would only throw information away: measured on the
@@ -11,9 +11,9 @@
 // Thread: any non-real-time thread (allocates the pipeline).
 #include <vector>
 
-#include "coarticulation/frame.h"
+#include "coarticulation/vocabulary/frame.h"
 #include "runtime/speech/espeak_synth.h"
-#include "runtime/voice_pipeline.h"
+#include "runtime/pipeline/voice_pipeline.h"
 
 namespace jali {
 

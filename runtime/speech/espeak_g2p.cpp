@@ -5,8 +5,8 @@
 #include <cstdint>
 
 #include "coarticulation/function_words.h"
-#include "runtime/input_error.h"
-#include "runtime/sources/aligned_speech.h"
+#include "coarticulation/vocabulary/input_error.h"
+#include "coarticulation/vocabulary/aligned_speech.h"
 #include "runtime/speech/espeak_session.h"
 
 namespace jali {

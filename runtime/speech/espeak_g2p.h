@@ -1,5 +1,5 @@
 #pragma once
-// Text to phonemes with espeak-ng (issue #6, part 1): plain UTF-8 text in, words with their
+// Text to phonemes with espeak-ng: plain UTF-8 text in, words with their
 // phonemes (our inventory, Apple notation + ER) and lexical stress out, no times.
 //
 // How: the text is cut into words at white space; each word goes through espeak-ng's

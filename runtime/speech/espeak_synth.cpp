@@ -10,8 +10,8 @@
 
 #include "coarticulation/function_words.h"
 #include "coarticulation/notation.h"
-#include "runtime/input_error.h"
-#include "runtime/sources/phoneme_timeline.h"
+#include "coarticulation/vocabulary/input_error.h"
+#include "runtime/formats/phoneme_timeline.h"
 #include "runtime/speech/espeak_g2p.h"
 #include "runtime/speech/espeak_session.h"
 
@@ -189,7 +189,10 @@ SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options)
   };
   std::vector<Ph> phs;
   std::size_t token = 0;
-  std::optional<std::size_t> linking_start;  // a ';' event: its samples go to the next phoneme
+  // A ';' event's first sample: its samples go to the next phoneme. A sentinel, not an
+  // optional: GCC 12 warns (wrongly) that the optional's value may be used uninitialized.
+  constexpr std::size_t kNoLinking = static_cast<std::size_t>(-1);
+  std::size_t linking_start = kNoLinking;
   for (const auto& r : collected.records) {
     if (r.word) {
       token = token_at(r.text_position);
@@ -197,15 +200,15 @@ SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options)
     }
     out.events.push_back({r.mnemonic, r.sample});
     if (r.mnemonic == ";") {
-      if (!linking_start) linking_start = r.sample;
+      if (linking_start == kNoLinking) linking_start = r.sample;
       continue;
     }
     Ph p;
     p.mnemonic = r.mnemonic;
-    p.start = linking_start.value_or(r.sample);
+    p.start = linking_start != kNoLinking ? linking_start : r.sample;
     p.token = token;
     p.pause = is_pause_mnemonic(r.mnemonic);
-    linking_start.reset();
+    linking_start = kNoLinking;
     phs.push_back(std::move(p));
   }
   for (std::size_t i = 0; i < phs.size(); ++i)

@@ -1,5 +1,5 @@
 #pragma once
-// espeak-ng speech synthesis with exact phoneme timing (issue #6, part 2): text in, the audio
+// espeak-ng speech synthesis with exact phoneme timing: text in, the audio
 // (mono float, espeak-ng's native 22050 Hz) and its AlignedSpeech out.
 //
 // Timing comes from espeak-ng itself: each phoneme starts at the sample of its
@@ -19,7 +19,7 @@
 #include <string_view>
 #include <vector>
 
-#include "runtime/sources/aligned_speech.h"
+#include "coarticulation/vocabulary/aligned_speech.h"
 
 namespace jali {
 

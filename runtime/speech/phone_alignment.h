@@ -23,8 +23,8 @@
 #include <vector>
 
 #include "coarticulation/notation.h"
-#include "runtime/audio_file.h"
-#include "runtime/sources/aligned_speech.h"
+#include "coarticulation/vocabulary/audio_clip.h"
+#include "coarticulation/vocabulary/aligned_speech.h"
 #include "runtime/speech/espeak_g2p.h"
 #include "runtime/speech/pocketsphinx_decoder.h"
 

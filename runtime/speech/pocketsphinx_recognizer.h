@@ -30,10 +30,10 @@
 #include <span>
 #include <vector>
 
-#include "coarticulation/media_time.h"
-#include "coarticulation/phoneme.h"
-#include "runtime/audio_file.h"
-#include "runtime/sources/aligned_speech.h"
+#include "coarticulation/vocabulary/media_time.h"
+#include "coarticulation/vocabulary/phoneme.h"
+#include "coarticulation/vocabulary/audio_clip.h"
+#include "coarticulation/vocabulary/aligned_speech.h"
 #include "runtime/speech/pocketsphinx_decoder.h"
 
 namespace jali::speech {

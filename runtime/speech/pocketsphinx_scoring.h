@@ -10,9 +10,9 @@
 #include <string_view>
 #include <vector>
 
-#include "coarticulation/phoneme.h"
+#include "coarticulation/vocabulary/phoneme.h"
 #include "coarticulation/viseme_table.h"
-#include "runtime/sources/aligned_speech.h"
+#include "coarticulation/vocabulary/aligned_speech.h"
 
 namespace jali::speech {
 

@@ -1,6 +1,6 @@
 #pragma once
 // Test-only: phoneme events from the corpus' *.native.tsv (ARPAbet with CMUdict stress
-// digits; empty phone = silence), mapped to the internal inventory as DESIGN §5.1/5.2 do
+// digits; empty phone = silence), mapped to the internal inventory as docs/model.md do
 // (AH0 → AX, AH1/AH2 → UX). Words are not needed by the JA/LI tests and are left unset.
 #include <map>
 #include <stdexcept>
@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "analysis_test_data.h"
-#include "coarticulation/phoneme.h"
+#include "coarticulation/vocabulary/phoneme.h"
 
 namespace jali::test {
 

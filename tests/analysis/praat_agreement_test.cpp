@@ -1,7 +1,7 @@
 // Our streaming F0 / voicing / intensity against Praat's "To Pitch" (75-600 Hz) and
 // "To Intensity" (100 Hz) on every file of the dev corpus (tests/data/corpus/*.praat.tsv,
 // made by tools/praat_reference.praat; see the corpus README). Acceptance figures of
-// issue #3: voicing agreement >= 95 % of frames; on frames voiced in both, median
+// voicing agreement >= 95 % of frames; on frames voiced in both, median
 // |dF0|/F0 <= 1 % and gross errors (> 20 %) <= 2 %; mean |d intensity| <= 0.5 dB over
 // frames within 40 dB of the file's maximum. Printed per file and overall.
 #include <catch2/catch.hpp>

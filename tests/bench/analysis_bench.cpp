@@ -1,4 +1,4 @@
-// Speed of the streaming analysis (issue #3: 10 s of 48 kHz speech in <= 10 ms on one
+// Speed of the streaming analysis (10 s of 48 kHz speech in <= 10 ms on one
 // core, >= 1000x real time). Speech: a corpus recording looped to 10 s, fed in 10 ms
 // blocks as a live stream would be. Run:
 //   build/<dir>/tests/jali_microbench --benchmark_filter=Analysis
@@ -9,9 +9,9 @@
 
 #include "analysis/feature_extractor.h"
 #include "analysis/jali_estimator.h"
-#include "coarticulation/phoneme_classes.h"
-#include "runtime/analysis_tables.h"
-#include "runtime/audio_file.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
+#include "runtime/pipeline/analysis_tables.h"
+#include "runtime/formats/audio_file.h"
 
 namespace {
 

@@ -20,7 +20,7 @@
 #include "analysis/pitch_candidates.h"
 #include "analysis/pitch_path.h"
 #include "analysis/streaming_intensity.h"
-#include "runtime/audio_file.h"
+#include "runtime/formats/audio_file.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Kernels of the co-articulation side and the whole per-frame path (issue #7 part 3): solver
+// Kernels of the co-articulation side and the whole per-frame path : solver
 // step (one phoneme event in, articulations out), curve sampling (one frame from the motion
 // curves), one VoicePipeline frame at 48 kHz / 60 fps, the bench's histogram record, and the
 // compute probe `jali bench` reports. OSC encoding is in net_bench.cpp, analysis kernels in
@@ -15,11 +15,11 @@
 #include "coarticulation/model_params.h"
 #include "coarticulation/solver.h"
 #include "coarticulation/viseme_table.h"
-#include "runtime/audio_file.h"
-#include "runtime/bench/bench_material.h"
-#include "runtime/bench/hdr_histogram.h"
-#include "runtime/sources/phoneme_file.h"
-#include "runtime/voice_pipeline.h"
+#include "runtime/formats/audio_file.h"
+#include "tools/bench/bench_material.h"
+#include "tools/bench/hdr_histogram.h"
+#include "runtime/formats/phoneme_file.h"
+#include "runtime/pipeline/voice_pipeline.h"
 
 namespace {
 

@@ -6,7 +6,7 @@
 
 #include "coarticulation/function_words.h"
 #include "coarticulation/notation.h"
-#include "coarticulation/phoneme_classes.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
 
 using namespace jali;
 

@@ -5,8 +5,8 @@
 #include <random>
 #include <vector>
 
-#include "coarticulation/phoneme.h"
-#include "coarticulation/phoneme_classes.h"
+#include "coarticulation/vocabulary/phoneme.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
 
 namespace jali::test {
 

@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "coarticulation/constraint_audit.h"
-#include "coarticulation/phoneme_classes.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
 #include "render_util.h"
 
 using namespace jali;

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "coarticulation/notation.h"
-#include "coarticulation/phoneme.h"
+#include "coarticulation/vocabulary/phoneme.h"
 
 namespace jali::test {
 

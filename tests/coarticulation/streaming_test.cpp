@@ -1,4 +1,4 @@
-// One solver, two drivers (STYLE habit 6): feeding the same events one by one, in blocks of 7
+// One solver, two drivers: feeding the same events one by one, in blocks of 7
 // and 64, or all at once gives identical articulations, constraints and sampled frames; and
 // streamed frames equal the offline curves once settled.
 #include <catch2/catch.hpp>

@@ -1,4 +1,4 @@
-// Model tables as data: the default viseme map (DESIGN §5.2) and parts, user tables' errors,
+// Model tables as data: the default viseme map (docs/model.md) and parts, user tables' errors,
 // model parameter validation.
 #include <catch2/catch.hpp>
 
@@ -7,7 +7,7 @@
 
 #include "coarticulation/model_params.h"
 #include "coarticulation/notation.h"
-#include "coarticulation/phoneme_classes.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
 #include "coarticulation/viseme_table.h"
 
 using namespace jali;
@@ -40,7 +40,7 @@ std::string full_map(const std::string& replace_line = "", const std::string& wi
 }
 }  // namespace
 
-TEST_CASE("viseme table: the defaults follow DESIGN §5.2") {
+TEST_CASE("viseme table: the defaults follow docs/model.md") {
   const auto& t = VisemeTable::defaults();
   for (Phoneme p : {Phoneme::AA, Phoneme::AO, Phoneme::AX, Phoneme::AY, Phoneme::AW}) CHECK(t.viseme(p) == Viseme::Ah);
   CHECK(t.viseme(Phoneme::UX) == Viseme::Uh);

@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "net/input_error.h"
+#include "coarticulation/vocabulary/input_error.h"
 #include "net/retarget_map.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -9,7 +9,7 @@
 #include "net/osc_reader.h"
 #include "net/stream_monitor.h"
 #include "net_test_support.h"
-#include "net/input_error.h"
+#include "coarticulation/vocabulary/input_error.h"
 
 using namespace jali;
 using namespace jali::net;

@@ -67,7 +67,7 @@ TEST_CASE("a /jali/phoneme message decodes into a phoneme event", "[ingest]") {
   REQUIRE(rec.phonemes.size() == 1);
   const auto& e = rec.phonemes[0];
   CHECK(e.stream == 3);
-  CHECK(e.event.phoneme == Phoneme::UX);  // ARPAbet AH1 is Apple UX (DESIGN §5.2)
+  CHECK(e.event.phoneme == Phoneme::UX);  // ARPAbet AH1 is Apple UX (docs/model.md)
   CHECK(e.event.stress == Stress::Primary);
   CHECK(e.event.start.seconds == Approx(2.54).margin(1e-6));
   CHECK(e.event.end.seconds == Approx(2.83).margin(1e-6));

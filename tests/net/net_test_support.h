@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "coarticulation/frame.h"
+#include "coarticulation/vocabulary/frame.h"
 #include "net/osc_listener.h"
 #include "net/udp_socket.h"
 

@@ -7,7 +7,7 @@
 
 #include "analysis/feature_extractor.h"
 #include "analysis/shared_table.h"
-#include "runtime/analysis_tables.h"
+#include "runtime/pipeline/analysis_tables.h"
 
 using jali::analysis::SharedTable;
 

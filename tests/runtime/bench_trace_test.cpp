@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/bench/bench_trace.h"
+#include "tools/bench/bench_trace.h"
 
 using namespace jali;
 

@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "runtime/export/csv_exporter.h"
+#include "runtime/formats/csv_exporter.h"
 #include "runtime/sinks/csv_sink.h"
 #include "runtime/sinks/jsonl_sink.h"
 #include "runtime/sinks/memory_sink.h"

@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "engine_test_support.h"
-#include "runtime/phonemes_ahead.h"
+#include "runtime/pipeline/phonemes_ahead.h"
 #include "runtime/rt/realtime_scope.h"
 #include "runtime/rt/wall_clock.h"
 

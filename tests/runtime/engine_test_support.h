@@ -10,13 +10,13 @@
 #include <string>
 #include <vector>
 
-#include "runtime/audio_file.h"
+#include "runtime/formats/audio_file.h"
 #include "runtime/engine/engine.h"
 #include "runtime/engine/replay_feeder.h"
-#include "runtime/offline_render.h"
+#include "runtime/pipeline/offline_render.h"
 #include "runtime/rt/wall_clock.h"
 #include "runtime/sinks/memory_sink.h"
-#include "runtime/sources/phoneme_file.h"
+#include "runtime/formats/phoneme_file.h"
 
 namespace jali::test {
 

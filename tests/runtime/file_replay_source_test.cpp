@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "runtime/audio/file_replay_source.h"
-#include "runtime/audio_file.h"
+#include "runtime/formats/audio_file.h"
 #include "runtime/rt/realtime_scope.h"
 #include "runtime/rt/spsc_audio_ring.h"
 #include "runtime/rt/stream_clock.h"

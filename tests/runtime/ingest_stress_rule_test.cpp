@@ -11,7 +11,7 @@
 #include "coarticulation/notation.h"
 #include "net/net_test_support.h"
 #include "net/osc_listener.h"
-#include "runtime/sources/phoneme_events_jsonl.h"
+#include "runtime/formats/phoneme_events_jsonl.h"
 
 using namespace jali;
 using namespace std::chrono_literals;

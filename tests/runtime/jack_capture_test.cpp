@@ -27,7 +27,7 @@
 #include "jack_player.h"
 #include "jack_server.h"
 #include "runtime/audio/devices.h"
-#include "runtime/audio_file.h"
+#include "runtime/formats/audio_file.h"
 #include "runtime/rt/realtime_scope.h"
 #include "runtime/rt/spsc_audio_ring.h"
 #include "runtime/rt/stream_clock.h"

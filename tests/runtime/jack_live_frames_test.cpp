@@ -56,14 +56,14 @@
 #include "jack_player.h"
 #include "jack_server.h"
 #include "runtime/audio/devices.h"
-#include "runtime/audio_file.h"
+#include "runtime/formats/audio_file.h"
 #include "runtime/engine/engine.h"
 #include "runtime/engine/replay_feeder.h"
 #include "runtime/rt/realtime_scope.h"
 #include "runtime/rt/wall_clock.h"
 #include "runtime/sinks/memory_sink.h"
-#include "runtime/sources/phoneme_file.h"
-#include "runtime/voice_pipeline.h"
+#include "runtime/formats/phoneme_file.h"
+#include "runtime/pipeline/voice_pipeline.h"
 
 using namespace jali;
 using jali::test::JackPlayer;

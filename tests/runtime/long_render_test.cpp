@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "engine_test_support.h"
-#include "runtime/phonemes_ahead.h"
+#include "runtime/pipeline/phonemes_ahead.h"
 
 using namespace jali;
 using namespace jali::test;

@@ -15,11 +15,11 @@
 #include <thread>
 
 #include "engine_test_support.h"
-#include "net/input_error.h"
+#include "coarticulation/vocabulary/input_error.h"
 #include "net/net_test_support.h"
 #include "net/ingest.h"
 #include "net/osc_writer.h"
-#include "runtime/engine/osc_ingest.h"
+#include "runtime/live/osc_ingest.h"
 #include "runtime/rt/wall_clock.h"
 
 using namespace jali;

@@ -4,9 +4,9 @@
 #include <catch2/catch.hpp>
 #include <string>
 
-#include "runtime/input_error.h"
-#include "runtime/sources/phoneme_file.h"
-#include "runtime/sources/textgrid_reader.h"
+#include "coarticulation/vocabulary/input_error.h"
+#include "runtime/formats/phoneme_file.h"
+#include "runtime/formats/textgrid_reader.h"
 #include "test_helpers.h"
 
 using namespace jali;

@@ -3,11 +3,11 @@
 #include <catch2/catch.hpp>
 #include <string>
 
-#include "coarticulation/phoneme_classes.h"
-#include "runtime/input_error.h"
-#include "runtime/sources/phoneme_events_jsonl.h"
-#include "runtime/sources/phoneme_file.h"
-#include "runtime/sources/textgrid_reader.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
+#include "coarticulation/vocabulary/input_error.h"
+#include "runtime/formats/phoneme_events_jsonl.h"
+#include "runtime/formats/phoneme_file.h"
+#include "runtime/formats/textgrid_reader.h"
 #include "test_helpers.h"
 
 using namespace jali;

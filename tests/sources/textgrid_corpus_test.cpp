@@ -5,8 +5,8 @@
 #include <string>
 
 #include "coarticulation/notation.h"
-#include "coarticulation/phoneme_classes.h"
-#include "runtime/sources/textgrid_reader.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
+#include "runtime/formats/textgrid_reader.h"
 #include "test_helpers.h"
 
 using namespace jali;

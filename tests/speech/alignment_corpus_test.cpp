@@ -66,7 +66,7 @@ TEST_CASE("alignment: TextGrid phone sequences re-aligned on the corpus", "[spee
     print_row("ALL synthetic", synthetic);
     print_row("human (vs automatic TG)", human);
     if (centre) {
-      // Acceptance (issue #6): mean absolute boundary error <= 20 ms on the synthetic files.
+      // Acceptance: mean absolute boundary error <= 20 ms on the synthetic files.
       CHECK(synthetic.mae() <= 20.0);
     }
   }

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "coarticulation/phoneme_classes.h"
-#include "runtime/input_error.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
+#include "coarticulation/vocabulary/input_error.h"
 #include "runtime/speech/cloud_tts_relay.h"
 #include "runtime/speech/cloud_tts_viseme_tables.h"
 

@@ -6,7 +6,7 @@
 #include <thread>
 #include <vector>
 
-#include "runtime/input_error.h"
+#include "coarticulation/vocabulary/input_error.h"
 #include "runtime/speech/espeak_g2p.h"
 
 using namespace jali;

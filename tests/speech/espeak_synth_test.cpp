@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "coarticulation/phoneme_classes.h"
-#include "runtime/audio_file.h"
-#include "runtime/input_error.h"
-#include "runtime/sources/phoneme_file.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
+#include "runtime/formats/audio_file.h"
+#include "coarticulation/vocabulary/input_error.h"
+#include "runtime/formats/phoneme_file.h"
 #include "runtime/speech/espeak_session.h"
 #include "runtime/speech/espeak_synth.h"
 

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "runtime/audio_file.h"
-#include "runtime/sources/aligned_speech.h"
-#include "runtime/sources/phoneme_file.h"
+#include "runtime/formats/audio_file.h"
+#include "coarticulation/vocabulary/aligned_speech.h"
+#include "runtime/formats/phoneme_file.h"
 
 namespace jali::test {
 

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "pocketsphinx_test_corpus.h"
-#include "runtime/audio_file.h"
-#include "runtime/speech/recognizer_feed.h"
+#include "runtime/formats/audio_file.h"
+#include "runtime/live/recognizer_feed.h"
 
 using namespace jali;
 using namespace jali::speech;

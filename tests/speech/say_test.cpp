@@ -15,11 +15,11 @@
 #include <vector>
 
 #include "coarticulation/notation.h"
-#include "coarticulation/phoneme_classes.h"
-#include "coarticulation/viseme.h"
+#include "coarticulation/vocabulary/phoneme_classes.h"
+#include "coarticulation/vocabulary/viseme.h"
 #include "net/net_test_support.h"
 #include "net/osc_writer.h"
-#include "runtime/sources/phoneme_file.h"
+#include "runtime/formats/phoneme_file.h"
 
 using namespace jali;
 using namespace std::chrono_literals;

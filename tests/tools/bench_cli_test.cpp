@@ -10,9 +10,9 @@
 #include <random>
 #include <thread>
 
-#include "runtime/bench/bench_report.h"
-#include "runtime/bench/hdr_histogram.h"
-#include "runtime/input_error.h"
+#include "tools/bench/bench_report.h"
+#include "tools/bench/hdr_histogram.h"
+#include "coarticulation/vocabulary/input_error.h"
 #include "runtime/rt/huge_page_heap.h"
 #include "tests/scoped_env.h"
 #include "tests/tools/cli_support.h"

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "runtime/bench/bench_material.h"
+#include "tools/bench/bench_material.h"
 
 namespace {
 jali::bench::BenchMaterial material(double seconds) {

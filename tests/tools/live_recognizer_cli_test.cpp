@@ -14,9 +14,9 @@
 #include <thread>
 
 #include "net/net_test_support.h"
-#include "runtime/audio_file.h"
-#include "runtime/speech/audio_playback.h"
-#include "runtime/speech/audio_playback_resampler.h"
+#include "runtime/formats/audio_file.h"
+#include "runtime/audio/audio_playback.h"
+#include "runtime/audio/audio_playback_resampler.h"
 #include "tools/cli_support.h"
 
 using jali::test::run_jali;

@@ -1,4 +1,4 @@
-// The OSC time tag of `jali stream` frames is the frame's presentation time (DESIGN §6,
+// The OSC time tag of `jali stream` frames is the frame's presentation time (docs/protocol.md,
 // docs/protocol.md "Time tags"): the wall time at which the sound at t_k was replayed, on the
 // stream's clock — not the moment the frame was sent. A frame can only go out once audio up to
 // t_k + L has arrived, so every frame reaches the receiver at least L after its tag, and the

@@ -1,4 +1,4 @@
-// `jali render` states the high-frequency band its JA/LI analysis measured (DESIGN §5.6:
+// `jali render` states the high-frequency band its JA/LI analysis measured (docs/analysis.md:
 // 8-20 kHz, or the highest band the sample rate allows, stated in the output): JSON
 // summary.hf_band_hz and the --summary line, the same band `jali analyze` reports.
 #include <catch2/catch.hpp>

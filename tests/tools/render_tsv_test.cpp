@@ -1,4 +1,4 @@
-// `jali render --format tsv` (DESIGN §7): the CSV's columns and header, tab-separated, written
+// `jali render --format tsv` (docs/render.md): the CSV's columns and header, tab-separated, written
 // through the same staged writer (runtime/export/output_file.h) as every other format.
 #include <catch2/catch.hpp>
 

@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "net/destinations.h"
-#include "net/input_error.h"
+#include "coarticulation/vocabulary/input_error.h"
 #include "tools/cli_support.h"
 #include "tools/osc_receiver.h"
 

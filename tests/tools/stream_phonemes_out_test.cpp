@@ -1,5 +1,5 @@
 // `jali stream --phonemes-out` (recognized phonemes as JSON lines) goes through the staged
-// writer like every output (DESIGN §7, nothing half-written): the finished file alone on
+// writer like every output (docs/render.md, nothing half-written): the finished file alone on
 // success; on failure one error line naming the file and nothing left behind.
 #include <catch2/catch.hpp>
 

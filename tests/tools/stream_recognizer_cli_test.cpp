@@ -19,8 +19,8 @@
 
 #include "coarticulation/notation.h"
 #include "coarticulation/viseme_table.h"
-#include "runtime/audio_file.h"
-#include "runtime/sources/phoneme_file.h"
+#include "runtime/formats/audio_file.h"
+#include "runtime/formats/phoneme_file.h"
 #include "runtime/speech/pocketsphinx_recognizer.h"
 #include "runtime/speech/pocketsphinx_scoring.h"
 #include "tools/cli_support.h"

@@ -16,7 +16,7 @@ jobs=$(nproc)
 
 # A real JACK server (dummy driver: no sound card needed) for the audio-device tests, a fresh
 # one for each suite: a server that had run through one suite and the next build was once seen
-# (session 13, in CI) losing half of a player client's periods with no xrun reported, failing
+# (in CI) losing half of a player client's periods with no xrun reported, failing
 # the capture tests until it was restarted. Its log: build/jackd-<preset>.log.
 source tools/scripts/jack-dummy.sh
 

@@ -1,0 +1,3 @@
+# Frame sinks: the sink thread and what it writes to (CSV, JSON lines, OSC/UDP, the meter).
+jali_library(jali_sinks ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(jali_sinks PUBLIC jali_formats jali_net jali_vocabulary PRIVATE jali_rt)
