@@ -1,0 +1,122 @@
+// Every output file goes through StagedFile (staged_file.h): a temporary beside the target,
+// renamed over it only when complete, removed when the write fails. The WAV writer too.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "coarticulation/vocabulary/input_error.h"
+#include "runtime/formats/audio_file.h"
+#include "runtime/formats/staged_file.h"
+#include "runtime/formats/wav_writer.h"
+#include "test_helpers.h"
+
+using namespace jali;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("jali-staged-" + std::to_string(::getpid()) + "-" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// The names in `dir`, so a check can say what was left behind.
+std::vector<std::string> entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::vector<float> tone(std::size_t n, int rate) {
+  std::vector<float> s(n);
+  for (std::size_t i = 0; i < n; ++i) s[i] = 0.5f * static_cast<float>(std::sin(2.0 * M_PI * 440.0 * i / rate));
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("a StagedFile shows nothing until committed, and leaves nothing when abandoned", "[sources][staged]") {
+  const fs::path dir = fresh_dir("abandon");
+  const fs::path target = dir / "out.txt";
+  {
+    StagedFile f(target.string());
+    f.append("half of it");
+    CHECK_FALSE(fs::exists(target));  // only the temporary exists while writing
+    CHECK(entries(dir).size() == 1);
+  }  // destroyed uncommitted: an error path
+  CHECK(entries(dir).empty());
+  {
+    StagedFile f(target.string());
+    f.append("all of it");
+    f.commit();
+  }
+  CHECK(test::slurp(target.string()) == "all of it");
+  CHECK(entries(dir) == std::vector<std::string>{"out.txt"});
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a StagedFile that cannot be moved into place leaves no temporary", "[sources][staged]") {
+  const fs::path dir = fresh_dir("blocked");
+  const fs::path target = dir / "out.txt";
+  fs::create_directories(target / "occupied");  // a non-empty directory: rename() refuses it
+  {
+    StagedFile f(target.string());
+    f.append("text");
+    CHECK_THROWS_AS(f.commit(), InputError);
+  }
+  CHECK(entries(dir) == std::vector<std::string>{"out.txt"});
+  CHECK(fs::is_directory(target / "occupied"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("write_wav_file writes a 16-bit WAV that reads back", "[sources][staged][wav]") {
+  const fs::path dir = fresh_dir("wav");
+  const fs::path target = dir / "say.wav";
+  const std::vector<float> samples = tone(22050, 22050);
+  write_wav_file(target.string(), samples, 22050);
+  CHECK(entries(dir) == std::vector<std::string>{"say.wav"});
+  const AudioClip clip = read_audio_file(target.string());
+  CHECK(clip.sample_rate == 22050);
+  REQUIRE(clip.samples.size() == samples.size());
+  for (std::size_t i = 0; i < samples.size(); i += 97) CHECK(std::abs(clip.samples[i] - samples[i]) <= 1.0f / 32768.0f);
+  CHECK(fs::file_size(target) == 44 + 2 * samples.size());  // a plain RIFF header, then the samples
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a failed WAV write leaves no temporary and no half file", "[sources][staged][wav]") {
+  const std::vector<float> samples = tone(4096, 22050);
+  SECTION("the target cannot be replaced") {
+    const fs::path dir = fresh_dir("wav-blocked");
+    const fs::path target = dir / "say.wav";
+    fs::create_directories(target / "occupied");
+    CHECK_THROWS_AS(write_wav_file(target.string(), samples, 22050), InputError);
+    CHECK(entries(dir) == std::vector<std::string>{"say.wav"});
+    CHECK(fs::is_directory(target / "occupied"));
+    fs::remove_all(dir);
+  }
+  SECTION("the audio cannot be encoded: an earlier file stays as it was") {
+    const fs::path dir = fresh_dir("wav-encode");
+    const fs::path target = dir / "say.wav";
+    std::ofstream(target) << "earlier";
+    CHECK_THROWS_AS(write_wav_file(target.string(), samples, 0), InputError);
+    CHECK(entries(dir) == std::vector<std::string>{"say.wav"});
+    CHECK(test::slurp(target.string()) == "earlier");
+    fs::remove_all(dir);
+  }
+  SECTION("the folder does not exist") {
+    const fs::path dir = fresh_dir("wav-missing");
+    CHECK_THROWS_AS(write_wav_file((dir / "no" / "say.wav").string(), samples, 22050), InputError);
+    CHECK(entries(dir).empty());
+    fs::remove_all(dir);
+  }
+}
