@@ -15,40 +15,110 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "runtime/formats/audio_file.h"
+#include "coarticulation/vocabulary/input_error.h"
 #include "runtime/engine/engine.h"
 #include "runtime/engine/replay_feeder.h"
+#include "runtime/formats/audio_file.h"
 #include "runtime/formats/output_file.h"
-#include "coarticulation/vocabulary/input_error.h"
-#include "runtime/sinks/csv_sink.h"
-#include "runtime/sinks/jsonl_sink.h"
-#include "runtime/sinks/memory_sink.h"
+#include "runtime/formats/phoneme_events_jsonl_writer.h"
 #include "runtime/formats/phoneme_file.h"
+#include "runtime/sinks/csv_sink.h"
+#include "runtime/sinks/frame_file_sink.h"
 #include "runtime/speech/pocketsphinx_recognizer.h"
 #include "runtime/speech/pocketsphinx_scoring.h"
-#include "coarticulation/notation.h"
 #include "tools/command.h"
 #include "tools/cpu_latency_option.h"
+#include "tools/run_signals.h"
 #include "tools/sink_options.h"
 
 namespace {
 
-std::atomic<bool> g_stats_requested{false};
-std::atomic<bool> g_interrupted{false};
+struct StreamOptions {
+  std::vector<std::string> audio_paths, phoneme_paths;
+  std::string phonemes_out;
+  double latency_ms = 0.0, aligner_lag_ms = 0.0, deadline_ms = 2.0, fps = 60.0;
+  bool realtime = false;
+  std::string csv_path, jsonl_path;
+  jali::cli::SinkOptions sinks;
+  int streams = 1, workers = 1;
+  int rt_priority = 0;
+  int cpu_latency_us = -1;
+  std::size_t block = 256;
+  std::string stats_mode = "running";
+  double stats_interval = 0.0;
+  std::optional<float> ja, li;
+  bool constant_jali = false;
 
-void on_sigusr1(int) { g_stats_requested.store(true, std::memory_order_relaxed); }
-void on_sigint(int) { g_interrupted.store(true, std::memory_order_relaxed); }
+  bool recognized() const { return phoneme_paths.empty(); }
+};
+
+// Fills `o` from the command line; a value when the command ends here (help, a usage error).
+std::optional<int> parse_stream_options(int argc, char** argv, StreamOptions& o) {
+  CLI::App app{"Stream audio + aligned (or recognized) phonemes through the real-time engine (file replay)", "jali stream"};
+  app.add_option("AUDIO", o.audio_paths, "speech audio file(s); one stream each")->required();
+  app.add_option("--phonemes", o.phoneme_paths,
+                 "aligned phonemes (TextGrid or JSON lines), one per AUDIO (none: recognize them from the audio)");
+  app.add_option("--phonemes-out", o.phonemes_out,
+                 "without --phonemes: write the recognized events as JSON lines (several AUDIO: OUT.s<i>.jsonl)");
+  app.add_option("--latency", o.latency_ms, "look-ahead L in ms: frame k is computed once audio up to t_k + L arrived")
+      ->check(CLI::Range(0.0, 10000.0));
+  app.add_option("--aligner-lag", o.aligner_lag_ms, "a phoneme is released at its end time + this (ms)")
+      ->check(CLI::Range(0.0, 60000.0));
+  app.add_option("--deadline", o.deadline_ms, "processing deadline D in ms (emit - audio arrival)")
+      ->check(CLI::Range(0.001, 10000.0));
+  app.add_flag("--realtime", o.realtime, "pace the replay at real time (default: as fast as possible)");
+  app.add_option("--fps", o.fps, "frames per second")->check(CLI::Range(1.0, 1000.0));
+  auto* csv = app.add_option("--csv", o.csv_path, "per-frame CSV (several streams: OUT.s<i>.csv)");
+  app.add_option("--jsonl", o.jsonl_path, "per-frame JSON lines, all streams ('-' = stdout)")->excludes(csv);
+  jali::cli::add_sink_options(app, o.sinks, "show a live JA/LI and viseme meter of the first stream on stderr");
+  app.add_option("--streams", o.streams, "replicas of the single AUDIO/--phonemes pair")->check(CLI::Range(1, 4096));
+  app.add_option("--workers", o.workers, "engine worker threads")->check(CLI::Range(1, 256));
+  app.add_option("--rt-priority", o.rt_priority,
+                 "SCHED_FIFO priority of the engine workers (sinks one below, --realtime replay one above); 0 = normal")
+      ->check(CLI::Range(0, 99));
+  jali::cli::add_cpu_latency_option(app, o.cpu_latency_us);
+  app.add_option("--block", o.block, "samples per replayed audio block")->check(CLI::Range(1, 65536));
+  app.add_option("--stats", o.stats_mode, "JA/LI statistics (streaming uses running)")
+      ->check(CLI::IsMember({"running", "global"}));
+  app.add_option("--stats-interval", o.stats_interval, "print a statistics line every S seconds (0 = only at exit)")
+      ->check(CLI::Range(0.0, 86400.0));
+  app.add_option("--ja", o.ja, "JA override, 0..1")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--li", o.li, "LI override, 0..1")->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--constant-jali", o.constant_jali, "no audio-driven JA/LI: the paper's Fig. 4 values");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return std::nullopt;
+}
+
+// The combinations the options alone cannot refuse; throws InputError.
+void check_stream_options(const StreamOptions& o) {
+  if (!o.recognized() && o.audio_paths.size() != o.phoneme_paths.size())
+    throw jali::InputError("give one --phonemes FILE per AUDIO, or none to recognize the phonemes of every AUDIO (" +
+                           std::to_string(o.audio_paths.size()) + " audio, " + std::to_string(o.phoneme_paths.size()) +
+                           " phoneme files; mixing recognized and given phonemes is not supported)");
+  if (o.recognized() && o.aligner_lag_ms > 0.0)
+    throw jali::InputError("--aligner-lag simulates an aligner for --phonemes files; recognized phonemes are "
+                           "released when the recognizer has them");
+  if (!o.recognized() && !o.phonemes_out.empty())
+    throw jali::InputError("--phonemes-out writes recognized phonemes: it needs AUDIO without --phonemes");
+  if (o.streams > 1 && o.audio_paths.size() != 1)
+    throw jali::InputError("--streams N replicates one AUDIO/--phonemes pair; got " +
+                           std::to_string(o.audio_paths.size()));
+  if (o.stats_mode == "global")
+    throw jali::InputError("--stats global needs the whole clip before the first frame; a stream "
+                           "can only use running statistics (use `jali render --stats global`)");
+}
 
 void print_stats(const jali::engine::EngineStats& stats, const char* when) {
   for (const auto& s : stats.streams)
@@ -89,210 +159,154 @@ void recognize(Input& in, std::size_t block) {
   in.recognize_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The recognized events as JSON lines (docs/phoneme-events.md) plus each event's "available"
-// media time; `jali stream --phonemes` and `jali render --phonemes` read the file back. Written
-// whole through the staged writer: a failure leaves no half-written file.
+// The recognized events as JSON lines (docs/phoneme-events.md) with each event's "available"
+// media time (its release sample); `jali stream --phonemes` and `jali render --phonemes` read the
+// file back. Written whole through the staged writer: a failure leaves no half-written file.
 void write_recognized(const Input& in, const std::string& path) {
-  std::string text;
-  char line[192];
-  for (std::size_t i = 0; i < in.speech.phonemes.size(); ++i) {
-    const jali::PhonemeEvent& e = in.speech.phonemes[i];
-    const std::string label = jali::to_arpabet(jali::StressedPhoneme{e.phoneme, e.stress});
-    std::snprintf(line, sizeof line, "{\"phoneme\":\"%s\",\"start\":%.6f,\"end\":%.6f,\"available\":%.6f}\n",
-                  label.c_str(), e.start.seconds, e.end.seconds,
-                  static_cast<double>(in.release[i]) / in.clip.sample_rate);
-    text += line;
+  std::vector<double> available;
+  for (const std::uint64_t sample : in.release) available.push_back(static_cast<double>(sample) / in.clip.sample_rate);
+  jali::write_output(path, jali::recognized_events_to_jsonl(in.speech.phonemes, available));
+}
+
+std::unique_ptr<Input> load_aligned_input(const std::string& audio_path, const std::string& phoneme_path) {
+  auto in = std::make_unique<Input>();
+  in->audio_path = audio_path;
+  in->clip = jali::read_audio_file(audio_path);
+  in->phoneme_path = phoneme_path;
+  in->speech = jali::read_phoneme_file(phoneme_path);
+  const double audio_end = in->clip.duration_seconds();
+  if (in->speech.duration.seconds > audio_end + 0.5)
+    throw jali::InputError::at(phoneme_path, 0,
+                               "phonemes run to " + std::to_string(in->speech.duration.seconds) + " s but " +
+                                   audio_path + " ends at " + std::to_string(audio_end) +
+                                   " s: the files do not belong together");
+  return in;
+}
+
+// Everything is loaded (and recognized) before any thread starts or frame file is created, so
+// errors are reported first. Recognition: a missing model fails here, and the replay then only
+// releases what the recognizer produced. Each file gets its own recognizer.
+std::vector<std::unique_ptr<Input>> load_inputs(const StreamOptions& o) {
+  std::vector<std::unique_ptr<Input>> inputs;
+  for (std::size_t i = 0; i < o.audio_paths.size(); ++i) {
+    if (!o.recognized()) {
+      inputs.push_back(load_aligned_input(o.audio_paths[i], o.phoneme_paths[i]));
+      continue;
+    }
+    auto in = std::make_unique<Input>();
+    in->audio_path = o.audio_paths[i];
+    in->clip = jali::read_audio_file(in->audio_path);
+    inputs.push_back(std::move(in));
   }
-  jali::write_output(path, text);
+  if (o.recognized()) {
+    for (auto& in : inputs) recognize(*in, o.block);
+    if (!o.phonemes_out.empty())
+      for (std::size_t i = 0; i < inputs.size(); ++i)
+        write_recognized(*inputs[i], jali::sinks::per_stream_path(o.phonemes_out, i, inputs.size()));
+  }
+  return inputs;
+}
+
+// Stream i replays input i, or (--streams N) all replay the single input.
+const Input& input_of_stream(const std::vector<std::unique_ptr<Input>>& inputs, std::size_t i) {
+  return *inputs[inputs.size() > 1 ? i : 0];
+}
+
+jali::engine::StreamConfig replay_stream_config(const StreamOptions& o, int sample_rate) {
+  jali::engine::StreamConfig sc;
+  sc.pipeline.sample_rate = sample_rate;
+  sc.pipeline.fps = o.fps;
+  sc.pipeline.latency = o.latency_ms / 1000.0;
+  sc.pipeline.stats = jali::StatsMode::Running;
+  sc.pipeline.ja_override = o.ja;
+  sc.pipeline.li_override = o.li;
+  sc.pipeline.audio_driven_jali = !o.constant_jali;
+  sc.deadline_seconds = o.deadline_ms / 1000.0;
+  sc.min_block_frames = std::min<std::size_t>(o.block, 32);
+  return sc;
+}
+
+jali::engine::ReplayConfig replay_config(const StreamOptions& o) {
+  jali::engine::ReplayConfig rc;
+  rc.realtime = o.realtime;
+  rc.block_frames = o.block;
+  rc.realtime_priority = o.realtime && o.rt_priority > 0 ? std::min(99, o.rt_priority + 1) : 0;
+  return rc;
+}
+
+// The control thread sleeps on the engine's "finished" doorbell; it wakes at most every 200 ms
+// to serve SIGUSR1, the periodic line and Ctrl-C (then returns true).
+bool replay_until_finished(jali::engine::Engine& engine, double stats_interval, jali::cli::RunSignals& signals) {
+  auto next_stats = std::chrono::steady_clock::now() + std::chrono::duration<double>(stats_interval);
+  while (!engine.wait_finished(std::chrono::milliseconds(200))) {
+    if (signals.take_statistics_request()) print_stats(engine.stats(), "now");
+    if (stats_interval > 0.0 && std::chrono::steady_clock::now() >= next_stats) {
+      print_stats(engine.stats(), "periodic");
+      next_stats += std::chrono::duration<double>(stats_interval);
+    }
+    if (signals.interrupted()) return true;
+  }
+  return false;
+}
+
+void print_recognizer_stats(const std::vector<std::unique_ptr<Input>>& inputs) {
+  for (const auto& in : inputs)
+    std::fprintf(stderr,
+                 "jali stream: recognizer: %s: %zu events, lag p50 %.0f ms, p99 %.0f ms (event available - "
+                 "phoneme end), recognized in %.3f s\n",
+                 in->audio_path.c_str(), in->speech.phonemes.size(), jali::speech::quantile(in->lags_ms, 0.5),
+                 jali::speech::quantile(in->lags_ms, 0.99), in->recognize_seconds);
 }
 
 int run_stream(int argc, char** argv) {
-  CLI::App app{"Stream audio + aligned (or recognized) phonemes through the real-time engine (file replay)", "jali stream"};
-  std::vector<std::string> audio_paths, phoneme_paths;
-  double latency_ms = 0.0, aligner_lag_ms = 0.0, deadline_ms = 2.0, fps = 60.0, stats_interval = 0.0;
-  bool realtime = false, constant_jali = false;
-  std::string csv_path, jsonl_path, stats_mode = "running";
-  int streams = 1, workers = 1;
-  std::size_t block = 256;
-  std::optional<float> ja, li;
-  app.add_option("AUDIO", audio_paths, "speech audio file(s); one stream each")->required();
-  app.add_option("--phonemes", phoneme_paths,
-                 "aligned phonemes (TextGrid or JSON lines), one per AUDIO (none: recognize them from the audio)");
-  std::string phonemes_out;
-  app.add_option("--phonemes-out", phonemes_out,
-                 "without --phonemes: write the recognized events as JSON lines (several AUDIO: OUT.s<i>.jsonl)");
-  app.add_option("--latency", latency_ms, "look-ahead L in ms: frame k is computed once audio up to t_k + L arrived")
-      ->check(CLI::Range(0.0, 10000.0));
-  app.add_option("--aligner-lag", aligner_lag_ms, "a phoneme is released at its end time + this (ms)")
-      ->check(CLI::Range(0.0, 60000.0));
-  app.add_option("--deadline", deadline_ms, "processing deadline D in ms (emit - audio arrival)")
-      ->check(CLI::Range(0.001, 10000.0));
-  app.add_flag("--realtime", realtime, "pace the replay at real time (default: as fast as possible)");
-  app.add_option("--fps", fps, "frames per second")->check(CLI::Range(1.0, 1000.0));
-  auto* csv = app.add_option("--csv", csv_path, "per-frame CSV (several streams: OUT.s<i>.csv)");
-  app.add_option("--jsonl", jsonl_path, "per-frame JSON lines, all streams ('-' = stdout)")->excludes(csv);
-  jali::cli::SinkOptions sink_options;
-  jali::cli::add_sink_options(app, sink_options, "show a live JA/LI and viseme meter of the first stream on stderr");
-  app.add_option("--streams", streams, "replicas of the single AUDIO/--phonemes pair")->check(CLI::Range(1, 4096));
-  app.add_option("--workers", workers, "engine worker threads")->check(CLI::Range(1, 256));
-  int rt_priority = 0;
-  app.add_option("--rt-priority", rt_priority,
-                 "SCHED_FIFO priority of the engine workers (sinks one below, --realtime replay one above); 0 = normal")
-      ->check(CLI::Range(0, 99));
-  int cpu_latency_us = -1;
-  jali::cli::add_cpu_latency_option(app, cpu_latency_us);
-  app.add_option("--block", block, "samples per replayed audio block")->check(CLI::Range(1, 65536));
-  app.add_option("--stats", stats_mode, "JA/LI statistics (streaming uses running)")
-      ->check(CLI::IsMember({"running", "global"}));
-  app.add_option("--stats-interval", stats_interval, "print a statistics line every S seconds (0 = only at exit)")
-      ->check(CLI::Range(0.0, 86400.0));
-  app.add_option("--ja", ja, "JA override, 0..1")->check(CLI::Range(0.0, 1.0));
-  app.add_option("--li", li, "LI override, 0..1")->check(CLI::Range(0.0, 1.0));
-  app.add_flag("--constant-jali", constant_jali, "no audio-driven JA/LI: the paper's Fig. 4 values");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  const bool recognized = phoneme_paths.empty();
-  if (!recognized && audio_paths.size() != phoneme_paths.size())
-    throw jali::InputError("give one --phonemes FILE per AUDIO, or none to recognize the phonemes of every AUDIO (" +
-                           std::to_string(audio_paths.size()) + " audio, " + std::to_string(phoneme_paths.size()) +
-                           " phoneme files; mixing recognized and given phonemes is not supported)");
-  if (recognized && aligner_lag_ms > 0.0)
-    throw jali::InputError("--aligner-lag simulates an aligner for --phonemes files; recognized phonemes are "
-                           "released when the recognizer has them");
-  if (!recognized && !phonemes_out.empty())
-    throw jali::InputError("--phonemes-out writes recognized phonemes: it needs AUDIO without --phonemes");
-  if (streams > 1 && audio_paths.size() != 1)
-    throw jali::InputError("--streams N replicates one AUDIO/--phonemes pair; got " +
-                           std::to_string(audio_paths.size()));
-  if (stats_mode == "global")
-    throw jali::InputError("--stats global needs the whole clip before the first frame; a stream "
-                           "can only use running statistics (use `jali render --stats global`)");
-
-  // Load everything first: errors are reported before any thread starts or file is created.
-  std::vector<std::unique_ptr<Input>> inputs;
-  for (std::size_t i = 0; i < audio_paths.size(); ++i) {
-    auto in = std::make_unique<Input>();
-    in->audio_path = audio_paths[i];
-    in->clip = jali::read_audio_file(in->audio_path);
-    if (recognized) {
-      inputs.push_back(std::move(in));
-      continue;
-    }
-    in->phoneme_path = phoneme_paths[i];
-    in->speech = jali::read_phoneme_file(in->phoneme_path);
-    const double audio_end = in->clip.duration_seconds();
-    if (in->speech.duration.seconds > audio_end + 0.5)
-      throw jali::InputError::at(in->phoneme_path, 0,
-                                 "phonemes run to " + std::to_string(in->speech.duration.seconds) +
-                                     " s but " + in->audio_path + " ends at " + std::to_string(audio_end) +
-                                     " s: the files do not belong together");
-    inputs.push_back(std::move(in));
-  }
-  // Recognition before any engine thread starts: a missing model fails here, and the replay
-  // then only releases what the recognizer produced. Each file gets its own recognizer.
-  if (recognized) {
-    for (auto& in : inputs) recognize(*in, block);
-    if (!phonemes_out.empty())
-      for (std::size_t i = 0; i < inputs.size(); ++i)
-        write_recognized(*inputs[i], jali::sinks::per_stream_path(phonemes_out, i, inputs.size()));
-  }
+  StreamOptions o;
+  if (const auto exit_code = parse_stream_options(argc, argv, o)) return *exit_code;
+  check_stream_options(o);
+  const std::vector<std::unique_ptr<Input>> inputs = load_inputs(o);
 
   // The sinks outlive the engine: its destructor still drains frames into them.
   std::unique_ptr<jali::sinks::FrameSink> sink;
   jali::cli::OscAndMeterSinks osc_and_meter;
   jali::engine::EngineConfig engine_config;
-  engine_config.workers = workers;
-  engine_config.realtime_priority = rt_priority;
+  engine_config.workers = o.workers;
+  engine_config.realtime_priority = o.rt_priority;
   jali::engine::Engine engine(engine_config);
   std::vector<jali::engine::ReplayStream> replay;
-  const std::size_t count = inputs.size() > 1 ? inputs.size() : static_cast<std::size_t>(streams);
+  std::vector<std::uint32_t> ids;
+  const std::size_t count = inputs.size() > 1 ? inputs.size() : static_cast<std::size_t>(o.streams);
+  double media_seconds = 0.0;
   for (std::size_t i = 0; i < count; ++i) {
-    const Input& in = *inputs[inputs.size() > 1 ? i : 0];
-    jali::engine::StreamConfig sc;
-    sc.pipeline.sample_rate = in.clip.sample_rate;
-    sc.pipeline.fps = fps;
-    sc.pipeline.latency = latency_ms / 1000.0;
-    sc.pipeline.stats = jali::StatsMode::Running;
-    sc.pipeline.ja_override = ja;
-    sc.pipeline.li_override = li;
-    sc.pipeline.audio_driven_jali = !constant_jali;
-    sc.deadline_seconds = deadline_ms / 1000.0;
-    sc.min_block_frames = std::min<std::size_t>(block, 32);
-    const auto id = engine.add_stream(sc);
-    replay.push_back({&engine.input(id), in.clip.samples, in.speech.phonemes, aligner_lag_ms / 1000.0, in.release});
+    const Input& in = input_of_stream(inputs, i);
+    ids.push_back(engine.add_stream(replay_stream_config(o, in.clip.sample_rate)));
+    replay.push_back({&engine.input(ids.back()), in.clip.samples, in.speech.phonemes, o.aligner_lag_ms / 1000.0,
+                      in.release});
+    media_seconds += in.clip.duration_seconds();
   }
-
-  if (!csv_path.empty()) {
-    std::map<std::uint32_t, std::string> files;
-    for (std::size_t i = 0; i < count; ++i)
-      files[static_cast<std::uint32_t>(i)] = jali::sinks::per_stream_path(csv_path, i, count);
-    sink = std::make_unique<jali::sinks::CsvSink>(files);
-  } else if (!jsonl_path.empty()) {
-    sink = std::make_unique<jali::sinks::JsonLinesSink>(jsonl_path);
-  } else {
-    sink = std::make_unique<jali::sinks::MemorySink>(false);  // statistics only
-  }
+  sink = jali::sinks::make_frame_file_sink(o.csv_path, o.jsonl_path, ids);
   engine.add_sink(*sink);
-  osc_and_meter.attach(sink_options, engine, fps, latency_ms);
+  osc_and_meter.attach(o.sinks, engine, o.fps, o.latency_ms);
+  jali::engine::ReplayFeeder feeder(std::move(replay), replay_config(o));
 
-  jali::engine::ReplayConfig rc;
-  rc.realtime = realtime;
-  rc.block_frames = block;
-  rc.realtime_priority = realtime && rt_priority > 0 ? std::min(99, rt_priority + 1) : 0;
-  jali::engine::ReplayFeeder feeder(std::move(replay), rc);
-
-  std::signal(SIGUSR1, on_sigusr1);
-  std::signal(SIGINT, on_sigint);
-  std::signal(SIGTERM, on_sigint);
-  const jali::rt::CpuLatencyRequest cpu_latency(cpu_latency_us);
+  jali::cli::RunSignals signals(true);
+  const jali::rt::CpuLatencyRequest cpu_latency(o.cpu_latency_us);
   engine.start();
   feeder.start();
-  if (rt_priority > 0 || cpu_latency_us >= 0)
+  if (o.rt_priority > 0 || o.cpu_latency_us >= 0)
     std::fprintf(stderr, "jali stream: threads: %s%s%s\n", engine.scheduling().c_str(),
-                 realtime ? (", replay " + feeder.scheduling()).c_str() : "",
+                 o.realtime ? (", replay " + feeder.scheduling()).c_str() : "",
                  jali::cli::cpu_latency_note(cpu_latency).c_str());
   const auto t0 = std::chrono::steady_clock::now();
-  auto next_stats = t0 + std::chrono::duration<double>(stats_interval);
-  bool interrupted = false;
-  // The control thread sleeps on the engine's "finished" doorbell; it wakes at most every
-  // 200 ms to serve SIGUSR1, the periodic line and Ctrl-C.
-  while (!engine.wait_finished(std::chrono::milliseconds(200))) {
-    if (g_stats_requested.exchange(false)) print_stats(engine.stats(), "now");
-    if (stats_interval > 0.0 && std::chrono::steady_clock::now() >= next_stats) {
-      print_stats(engine.stats(), "periodic");
-      next_stats += std::chrono::duration<double>(stats_interval);
-    }
-    if (g_interrupted.load()) {
-      interrupted = true;
-      break;
-    }
-  }
+  const bool interrupted = replay_until_finished(engine, o.stats_interval, signals);
   feeder.stop();
   engine.stop();
-  std::signal(SIGUSR1, SIG_DFL);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  signals.restore();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  const auto stats = engine.stats();
-  print_stats(stats, "exit");
-  double media = 0.0;
-  for (std::size_t i = 0; i < count; ++i) media += inputs[inputs.size() > 1 ? i : 0]->clip.duration_seconds();
+  print_stats(engine.stats(), "exit");
   std::fprintf(stderr, "jali stream: %zu stream(s) on %d worker(s), %.3f s of audio in %.3f s wall (%.1fx real time)%s\n",
-               count, workers, media, wall, wall > 0 ? media / wall : 0.0, interrupted ? ", interrupted" : "");
-  if (recognized) {
-    for (std::size_t i = 0; i < inputs.size(); ++i) {
-      const Input& in = *inputs[i];
-      std::fprintf(stderr,
-                   "jali stream: recognizer: %s: %zu events, lag p50 %.0f ms, p99 %.0f ms (event available - "
-                   "phoneme end), recognized in %.3f s\n",
-                   in.audio_path.c_str(), in.speech.phonemes.size(), jali::speech::quantile(in.lags_ms, 0.5),
-                   jali::speech::quantile(in.lags_ms, 0.99), in.recognize_seconds);
-    }
-  }
+               count, o.workers, media_seconds, wall, wall > 0 ? media_seconds / wall : 0.0,
+               interrupted ? ", interrupted" : "");
+  if (o.recognized()) print_recognizer_stats(inputs);
   osc_and_meter.print_exit_stats("jali stream");
   for (const auto& e : engine.sink_errors()) std::fprintf(stderr, "jali stream: error: %s\n", e.c_str());
   if (!engine.sink_errors().empty()) return 2;
