@@ -29,6 +29,64 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
+// What `jali analyze` writes, whatever the format.
+struct AnalysisReport {
+  const std::string& audio_path;
+  const jali::AudioClip& clip;
+  const jali::AnalysisSummary& summary;
+  const std::vector<jali::FeatureFrame>& frames;
+  double step;
+  bool single_pass;
+};
+
+std::string analysis_tsv(const AnalysisReport& r) {
+  const jali::AudioClip& clip = r.clip;
+  const jali::AnalysisSummary& s = r.summary;
+  std::ostringstream out;
+  out << "# jali analyze " << r.audio_path << "\n";
+  out << "# source: " << clip.source_format << ", " << clip.sample_rate << " Hz, " << clip.source_channels
+      << (clip.source_channels == 1 ? " channel" : " channels, down-mixed to mono") << ", "
+      << clip.samples.size() << " samples\n";
+  out << "# hf band: " << fixed(s.hf_low_hz, 1) << " - " << fixed(s.hf_high_hz, 1) << " Hz\n";
+  out << "# step: " << r.step << " s; pitch 75-600 Hz at " << fixed(s.pitch_rate_hz, 1) << " Hz; "
+      << (r.single_pass ? "single pass (running peak)" : "two passes (whole-file peak)") << "\n";
+  out << "# nonfinite samples (analysed as 0): " << s.nonfinite_samples
+      << "; clipped samples: " << s.clipped_samples << "\n";
+  out << "t\tf0\tintensity_db\thf_intensity_db\n";
+  for (const auto& f : r.frames)
+    out << fixed(f.t.seconds, 4) << '\t' << fixed(f.f0_hz, 2) << '\t' << fixed(f.intensity_db, 2) << '\t'
+        << fixed(f.hf_intensity_db, 2) << '\n';
+  return out.str();
+}
+
+std::string analysis_json(const AnalysisReport& r) {
+  const jali::AudioClip& clip = r.clip;
+  const jali::AnalysisSummary& s = r.summary;
+  nlohmann::json j;
+  j["source"] = {{"path", r.audio_path},
+                 {"format", clip.source_format},
+                 {"sample_rate", clip.sample_rate},
+                 {"channels", clip.source_channels},
+                 {"downmixed", clip.source_channels > 1},
+                 {"samples", clip.samples.size()}};
+  j["hf_band_hz"] = {s.hf_low_hz, s.hf_high_hz};
+  j["step"] = r.step;
+  j["pitch_rate_hz"] = s.pitch_rate_hz;
+  j["passes"] = r.single_pass ? 1 : 2;
+  j["nonfinite_samples"] = s.nonfinite_samples;
+  j["clipped_samples"] = s.clipped_samples;
+  auto& rows = j["frames"] = nlohmann::json::array();
+  for (const auto& f : r.frames)
+    rows.push_back({{"t", f.t.seconds},
+                    {"f0", f.f0_hz},
+                    {"voiced", f.voiced},
+                    {"intensity_db", f.intensity_db},
+                    {"hf_intensity_db", f.hf_intensity_db}});
+  std::ostringstream out;
+  out << j.dump(1) << '\n';
+  return out.str();
+}
+
 int analyze_main(int argc, char** argv) {
   CLI::App app{"Per-frame F0, intensity and high-frequency intensity of a speech file "
                "(Praat-compatible: To Pitch 75-600 Hz, To Intensity 100 Hz)"};
@@ -67,45 +125,8 @@ int analyze_main(int argc, char** argv) {
     std::fprintf(stderr, "jali analyze: warning: %lld NaN/Inf samples analysed as 0\n",
                  static_cast<long long>(s.nonfinite_samples));
 
-  std::ostringstream out;
-  if (format == "tsv") {
-    out << "# jali analyze " << audio_path << "\n";
-    out << "# source: " << clip.source_format << ", " << clip.sample_rate << " Hz, " << clip.source_channels
-        << (clip.source_channels == 1 ? " channel" : " channels, down-mixed to mono") << ", "
-        << clip.samples.size() << " samples\n";
-    out << "# hf band: " << fixed(s.hf_low_hz, 1) << " - " << fixed(s.hf_high_hz, 1) << " Hz\n";
-    out << "# step: " << step << " s; pitch 75-600 Hz at " << fixed(s.pitch_rate_hz, 1) << " Hz; "
-        << (single_pass ? "single pass (running peak)" : "two passes (whole-file peak)") << "\n";
-    out << "# nonfinite samples (analysed as 0): " << s.nonfinite_samples
-        << "; clipped samples: " << s.clipped_samples << "\n";
-    out << "t\tf0\tintensity_db\thf_intensity_db\n";
-    for (const auto& f : frames)
-      out << fixed(f.t.seconds, 4) << '\t' << fixed(f.f0_hz, 2) << '\t' << fixed(f.intensity_db, 2) << '\t'
-          << fixed(f.hf_intensity_db, 2) << '\n';
-  } else {
-    nlohmann::json j;
-    j["source"] = {{"path", audio_path},
-                   {"format", clip.source_format},
-                   {"sample_rate", clip.sample_rate},
-                   {"channels", clip.source_channels},
-                   {"downmixed", downmixed},
-                   {"samples", clip.samples.size()}};
-    j["hf_band_hz"] = {s.hf_low_hz, s.hf_high_hz};
-    j["step"] = step;
-    j["pitch_rate_hz"] = s.pitch_rate_hz;
-    j["passes"] = single_pass ? 1 : 2;
-    j["nonfinite_samples"] = s.nonfinite_samples;
-    j["clipped_samples"] = s.clipped_samples;
-    auto& rows = j["frames"] = nlohmann::json::array();
-    for (const auto& f : frames)
-      rows.push_back({{"t", f.t.seconds},
-                        {"f0", f.f0_hz},
-                        {"voiced", f.voiced},
-                        {"intensity_db", f.intensity_db},
-                        {"hf_intensity_db", f.hf_intensity_db}});
-    out << j.dump(1) << '\n';
-  }
-  jali::write_output(out_path, out.str());
+  const AnalysisReport report{audio_path, clip, s, frames, step, single_pass};
+  jali::write_output(out_path, format == "tsv" ? analysis_tsv(report) : analysis_json(report));
   return 0;
 }
 

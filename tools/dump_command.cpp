@@ -3,8 +3,11 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -46,43 +49,46 @@ std::string ms(const std::optional<double>& v) {
   return buf;
 }
 
-int dump_main(int argc, char** argv) {
-  CLI::App app{"Receive an OSC stream of any profile (native, vmc, arkit, oculus), print its frames "
-               "and report rate, jitter, loss and latency"};
+struct DumpOptions {
   int port = jali::net::kNativeDefaultPort;
   std::string listen = "127.0.0.1";
   long count = 0;
   double seconds = 0.0;
   bool quiet = false, json = false;
   std::size_t max_packet = 65536;
-  app.add_option("--port", port, "UDP port to listen on")->check(CLI::Range(0, 65535));
-  app.add_option("--listen", listen, "address to bind (loopback unless told otherwise; ::1 for IPv6)");
-  app.add_option("--count", count, "stop after N frames (0 = no limit)")->check(CLI::NonNegativeNumber);
-  app.add_option("--seconds", seconds, "stop after S seconds (0 = no limit)")->check(CLI::NonNegativeNumber);
-  app.add_flag("--quiet", quiet, "print only the report, not every frame");
-  app.add_flag("--json", json, "print the report as one JSON object");
-  app.add_option("--max-packet", max_packet, "largest datagram accepted, bytes");
+};
+
+// Fills `o` from the command line; a value when the command ends here (help, a usage error).
+std::optional<int> parse_dump_options(int argc, char** argv, DumpOptions& o) {
+  CLI::App app{"Receive an OSC stream of any profile (native, vmc, arkit, oculus), print its frames "
+               "and report rate, jitter, loss and latency"};
+  app.add_option("--port", o.port, "UDP port to listen on")->check(CLI::Range(0, 65535));
+  app.add_option("--listen", o.listen, "address to bind (loopback unless told otherwise; ::1 for IPv6)");
+  app.add_option("--count", o.count, "stop after N frames (0 = no limit)")->check(CLI::NonNegativeNumber);
+  app.add_option("--seconds", o.seconds, "stop after S seconds (0 = no limit)")->check(CLI::NonNegativeNumber);
+  app.add_flag("--quiet", o.quiet, "print only the report, not every frame");
+  app.add_flag("--json", o.json, "print the report as one JSON object");
+  app.add_option("--max-packet", o.max_packet, "largest datagram accepted, bytes");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  return std::nullopt;
+}
 
-  const std::string where = (listen.find(':') != std::string::npos ? "[" + listen + "]" : listen) + ":" +
-                            std::to_string(port);
-  const jali::net::Endpoint local = jali::net::parse_endpoint(where, -1, "--listen/--port");
-  jali::net::UdpSocket socket = jali::net::UdpSocket::bound(local);
-  std::fprintf(stderr, "jali dump: listening on %s\n", socket.local_endpoint().to_string().c_str());
-
-  jali::net::StreamMonitor monitor(quiet ? jali::net::StreamMonitor::FrameCallback{} : print_frame);
-  std::vector<std::byte> buffer(max_packet + 1);
+// Feeds every datagram to `monitor` until --count frames or --seconds; returns the datagrams
+// refused as larger than --max-packet.
+std::uint64_t receive(const DumpOptions& o, jali::net::UdpSocket& socket, const std::string& where,
+                      jali::net::StreamMonitor& monitor) {
+  std::vector<std::byte> buffer(o.max_packet + 1);
   std::uint64_t oversized = 0;
   const auto start = std::chrono::steady_clock::now();
   for (;;) {
-    if (count > 0 && monitor.frames() >= static_cast<std::uint64_t>(count)) break;
+    if (o.count > 0 && monitor.frames() >= static_cast<std::uint64_t>(o.count)) break;
     int timeout = 100;
-    if (seconds > 0) {
-      const double left = seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (o.seconds > 0) {
+      const double left = o.seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (left <= 0) break;
       timeout = std::min(100, static_cast<int>(left * 1000) + 1);
     }
@@ -94,43 +100,61 @@ int dump_main(int argc, char** argv) {
       monitor.on_datagram({}, arrival);
       continue;
     }
-    if (static_cast<std::size_t>(n) > max_packet) {
+    if (static_cast<std::size_t>(n) > o.max_packet) {
       ++oversized;
       continue;
     }
     monitor.on_datagram(std::span<const std::byte>(buffer.data(), static_cast<std::size_t>(n)), arrival);
     std::fflush(stdout);
   }
+  return oversized;
+}
+
+void print_json_report(const jali::net::StreamReport& r, std::uint64_t oversized) {
+  nlohmann::json j = {{"frames", r.frames}, {"datagrams", r.datagrams}, {"malformed", r.malformed},
+                      {"oversized", oversized}, {"sequenced", r.sequenced}, {"lost", r.lost},
+                      {"reordered", r.reordered}, {"announcements", r.announcements},
+                      {"seconds", r.seconds}, {"rate_fps", r.rate_fps}};
+  auto opt = [&](const char* k, const std::optional<double>& v) { j[k] = v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  opt("jitter_p50_ms", r.jitter_p50_ms);
+  opt("jitter_p99_ms", r.jitter_p99_ms);
+  opt("jitter_max_ms", r.jitter_max_ms);
+  opt("latency_p50_ms", r.latency_p50_ms);
+  opt("latency_p99_ms", r.latency_p99_ms);
+  std::printf("%s\n", j.dump().c_str());
+}
+
+void print_text_report(const jali::net::StreamReport& r, std::uint64_t oversized) {
+  std::printf("report: %llu frames in %llu datagrams (%llu malformed, %llu oversized) over %.3f s\n",
+              static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.datagrams),
+              static_cast<unsigned long long>(r.malformed), static_cast<unsigned long long>(oversized), r.seconds);
+  std::printf("rate: %.3f frames/s\n", r.rate_fps);
+  if (r.sequenced > 0)
+    std::printf("loss: %llu datagrams lost of %llu expected (sequence gaps), %llu reordered\n",
+                static_cast<unsigned long long>(r.lost), static_cast<unsigned long long>(r.sequenced + r.lost),
+                static_cast<unsigned long long>(r.reordered));
+  else
+    std::printf("loss: unknown (the stream carries no /jali/seq sequence numbers)\n");
+  std::printf("jitter: p50 %s, p99 %s, max %s (|arrival spacing - time tag spacing|)\n",
+              ms(r.jitter_p50_ms).c_str(), ms(r.jitter_p99_ms).c_str(), ms(r.jitter_max_ms).c_str());
+  std::printf("latency: p50 %s, p99 %s (arrival - time tag)\n", ms(r.latency_p50_ms).c_str(),
+              ms(r.latency_p99_ms).c_str());
+}
+
+int dump_main(int argc, char** argv) {
+  DumpOptions o;
+  if (const auto exit_code = parse_dump_options(argc, argv, o)) return *exit_code;
+  const std::string where = (o.listen.find(':') != std::string::npos ? "[" + o.listen + "]" : o.listen) + ":" +
+                            std::to_string(o.port);
+  const jali::net::Endpoint local = jali::net::parse_endpoint(where, -1, "--listen/--port");
+  jali::net::UdpSocket socket = jali::net::UdpSocket::bound(local);
+  std::fprintf(stderr, "jali dump: listening on %s\n", socket.local_endpoint().to_string().c_str());
+
+  jali::net::StreamMonitor monitor(o.quiet ? jali::net::StreamMonitor::FrameCallback{} : print_frame);
+  const std::uint64_t oversized = receive(o, socket, where, monitor);
   monitor.finish();
-  const auto r = monitor.report();
-  if (json) {
-    nlohmann::json j = {{"frames", r.frames}, {"datagrams", r.datagrams}, {"malformed", r.malformed},
-                        {"oversized", oversized}, {"sequenced", r.sequenced}, {"lost", r.lost},
-                        {"reordered", r.reordered}, {"announcements", r.announcements},
-                        {"seconds", r.seconds}, {"rate_fps", r.rate_fps}};
-    auto opt = [&](const char* k, const std::optional<double>& v) { j[k] = v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
-    opt("jitter_p50_ms", r.jitter_p50_ms);
-    opt("jitter_p99_ms", r.jitter_p99_ms);
-    opt("jitter_max_ms", r.jitter_max_ms);
-    opt("latency_p50_ms", r.latency_p50_ms);
-    opt("latency_p99_ms", r.latency_p99_ms);
-    std::printf("%s\n", j.dump().c_str());
-  } else {
-    std::printf("report: %llu frames in %llu datagrams (%llu malformed, %llu oversized) over %.3f s\n",
-                static_cast<unsigned long long>(r.frames), static_cast<unsigned long long>(r.datagrams),
-                static_cast<unsigned long long>(r.malformed), static_cast<unsigned long long>(oversized), r.seconds);
-    std::printf("rate: %.3f frames/s\n", r.rate_fps);
-    if (r.sequenced > 0)
-      std::printf("loss: %llu datagrams lost of %llu expected (sequence gaps), %llu reordered\n",
-                  static_cast<unsigned long long>(r.lost), static_cast<unsigned long long>(r.sequenced + r.lost),
-                  static_cast<unsigned long long>(r.reordered));
-    else
-      std::printf("loss: unknown (the stream carries no /jali/seq sequence numbers)\n");
-    std::printf("jitter: p50 %s, p99 %s, max %s (|arrival spacing - time tag spacing|)\n",
-                ms(r.jitter_p50_ms).c_str(), ms(r.jitter_p99_ms).c_str(), ms(r.jitter_max_ms).c_str());
-    std::printf("latency: p50 %s, p99 %s (arrival - time tag)\n", ms(r.latency_p50_ms).c_str(),
-                ms(r.latency_p99_ms).c_str());
-  }
+  if (o.json) print_json_report(monitor.report(), oversized);
+  else print_text_report(monitor.report(), oversized);
   return 0;
 }
 

@@ -75,6 +75,18 @@ void print_audit(std::FILE* out, const jali::AuditSummary& a) {
   for (const auto& miss : a.misses) std::fprintf(out, "audit      miss: %s\n", miss.c_str());
 }
 
+// The render in --format: json (curves), csv / tsv (per frame) or mel (Maya keys at `fps`).
+std::string format_render(const std::string& format, const jali::RenderResult& result, jali::MelOptions mel,
+                          double fps, bool with_frames) {
+  if (format == "csv") return jali::frames_to_csv(result.frames);
+  if (format == "tsv") return jali::frames_to_tsv(result.frames);
+  if (format == "mel") {
+    mel.fps = fps;
+    return jali::channels_to_mel(result.channels, mel);
+  }
+  return jali::render_to_json(result, with_frames);
+}
+
 int run_render(int argc, char** argv) {
   CLI::App app{"Render aligned speech to JALI viseme curves (offline)", "jali render"};
   std::string audio_path, phoneme_path, transcript_path, text, out_path, format = "json", stats = "global";
@@ -137,20 +149,7 @@ int run_render(int argc, char** argv) {
                  static_cast<unsigned long long>(result.counters.pulses_dropped));
 
   const bool write = !out_path.empty() || (!summary && !audit);
-  if (write) {
-    std::string text;
-    if (format == "csv") {
-      text = jali::frames_to_csv(result.frames);
-    } else if (format == "tsv") {
-      text = jali::frames_to_tsv(result.frames);
-    } else if (format == "mel") {
-      mel.fps = options.fps;
-      text = jali::channels_to_mel(result.channels, mel);
-    } else {
-      text = jali::render_to_json(result, with_frames);
-    }
-    jali::write_output(out_path, text);
-  }
+  if (write) jali::write_output(out_path, format_render(format, result, mel, options.fps, with_frames));
   std::FILE* report = write && (out_path.empty() || out_path == "-") ? stderr : stdout;
   if (summary) print_summary(report, result, audio_path, clip);
   if (audit && result.audit) print_audit(report, *result.audit);
