@@ -97,9 +97,7 @@ std::vector<TraceItem> parse_trace(std::string_view trace) {
 
 bool is_pause_mnemonic(std::string_view m) { return !m.empty() && m.front() == '_'; }
 
-}  // namespace
-
-SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options) {
+void check_options(std::string_view text, const SynthOptions& options) {
   if (text.size() > options.max_text_bytes)
     throw InputError::at(options.source_name, 0,
                          "text of " + std::to_string(text.size()) + " bytes is longer than the " +
@@ -113,16 +111,11 @@ SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options)
   check_range(options, "pitch range", options.range, 0, 100);
   check_range(options, "volume", options.volume, 0, 200);
   check_range(options, "word gap (10 ms units)", options.word_gap, 0, 1000);
+}
 
-  const std::vector<TextSpan> spans = split_words(text);
-
-  SynthesizedSpeech out;
-  EspeakSession session;
-  session.set_voice(options.voice);
-  out.sample_rate = session.sample_rate();
-  out.speech.notation = "espeak";
-  if (spans.empty()) return out;
-
+// One espeak_Synth of `text`: its audio and events (`collected`), and its phoneme trace.
+std::string run_synthesis(EspeakSession& session, std::string_view text, const SynthOptions& options,
+                          Collected& collected) {
   // espeak-ng stops at NUL; other control characters are white space to us (split_words):
   // give it a copy with each C0 control replaced by a space (one byte for one, so code point
   // positions are unchanged).
@@ -136,7 +129,6 @@ SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options)
   set_parameter(espeakVOLUME, options.volume, "volume");
   set_parameter(espeakWORDGAP, options.word_gap, "word gap");
 
-  Collected collected;
   char* trace_buffer = nullptr;
   std::size_t trace_size = 0;
   FILE* trace = open_memstream(&trace_buffer, &trace_size);
@@ -154,18 +146,28 @@ SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options)
   espeak_SetSynthCallback(nullptr);
   g_collected = nullptr;
   std::fclose(trace);
-  const std::string trace_text(trace_buffer != nullptr ? trace_buffer : "", trace_size);
+  std::string trace_text(trace_buffer != nullptr ? trace_buffer : "", trace_size);
   std::free(trace_buffer);
   set_parameter(espeakRATE, espeakRATE_NORMAL, "rate");  // leave the defaults for the next user
   set_parameter(espeakWORDGAP, 0, "word gap");
   if (err != EE_OK) throw EspeakError("espeak-ng: synthesis failed (error " + std::to_string(err) + ")");
+  return trace_text;
+}
 
-  const std::size_t total = collected.audio.size();
-  out.samples.resize(total);
-  for (std::size_t i = 0; i < total; ++i) out.samples[i] = static_cast<float>(collected.audio[i]) / 32768.0f;
-  const double rate = out.sample_rate;
-  out.speech.duration = MediaTime{static_cast<double>(total) / rate};
+// A phoneme event with the input token its word event named.
+struct Ph {
+  std::string mnemonic;
+  std::size_t start = 0;
+  std::size_t end = 0;
+  std::size_t token = 0;
+  Stress stress = Stress::None;
+  bool pause = false;
+};
 
+// The phoneme events in order (every one also kept in `events`), each ending where the next
+// starts, the last at `total` samples. A ';' (linking) event gives its samples to the next one.
+std::vector<Ph> phonemes_of(const Collected& collected, std::string_view text, const std::vector<TextSpan>& spans,
+                            std::vector<SynthesizedSpeech::Event>& events) {
   // Code point index (1-based, what espeak-ng reports) -> byte offset.
   std::vector<std::size_t> byte_of_cp{0};
   for (std::size_t i = 0; i < text.size(); ++i)
@@ -178,19 +180,10 @@ SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options)
     return spans.size() - 1;
   };
 
-  // Phoneme events in order, with the token their word event named.
-  struct Ph {
-    std::string mnemonic;
-    std::size_t start = 0;
-    std::size_t end = 0;
-    std::size_t token = 0;
-    Stress stress = Stress::None;
-    bool pause = false;
-  };
   std::vector<Ph> phs;
   std::size_t token = 0;
-  // A ';' event's first sample: its samples go to the next phoneme. A sentinel, not an
-  // optional: GCC 12 warns (wrongly) that the optional's value may be used uninitialized.
+  // A ';' event's first sample. A sentinel, not an optional: GCC 12 warns (wrongly) that the
+  // optional's value may be used uninitialized.
   constexpr std::size_t kNoLinking = static_cast<std::size_t>(-1);
   std::size_t linking_start = kNoLinking;
   for (const auto& r : collected.records) {
@@ -198,7 +191,7 @@ SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options)
       token = token_at(r.text_position);
       continue;
     }
-    out.events.push_back({r.mnemonic, r.sample});
+    events.push_back({r.mnemonic, r.sample});
     if (r.mnemonic == ";") {
       if (linking_start == kNoLinking) linking_start = r.sample;
       continue;
@@ -211,12 +204,16 @@ SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options)
     linking_start = kNoLinking;
     phs.push_back(std::move(p));
   }
-  for (std::size_t i = 0; i < phs.size(); ++i)
-    phs[i].end = i + 1 < phs.size() ? phs[i + 1].start : total;
+  const std::size_t total = collected.audio.size();
+  for (std::size_t i = 0; i < phs.size(); ++i) phs[i].end = i + 1 < phs.size() ? phs[i + 1].start : total;
+  return phs;
+}
 
-  // Stress from the trace: the same phoneme list in the same order; resynchronize over a few
-  // items where espeak-ng's event and trace differ.
+// Stress from the trace: the same phoneme list in the same order; resynchronize over a few
+// items where espeak-ng's event and trace differ. Returns the phonemes it could not match.
+std::size_t assign_stress(std::vector<Ph>& phs, std::string_view trace_text) {
   const std::vector<TraceItem> items = parse_trace(trace_text);
+  std::size_t unmatched = 0;
   std::size_t cursor = 0;
   for (Ph& p : phs) {
     if (p.pause) continue;
@@ -227,17 +224,22 @@ SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options)
         break;
       }
     if (!hit) {
-      ++out.stress_unmatched;
+      ++unmatched;
       continue;
     }
     const char mark = items[*hit].mark;
     p.stress = mark == '\'' ? Stress::Primary : mark == ',' ? Stress::Secondary : Stress::None;
     cursor = *hit + 1;
   }
+  return unmatched;
+}
 
-  // Words: a run of phonemes whose word event named token i, up to the event naming token j > i,
-  // belongs to tokens i..j-1; with more than one of them ("of the"), share the run out by each
-  // token's stand-alone phoneme count (espeak mnemonics), the last taking the rest.
+// The token each phoneme belongs to. A run of phonemes whose word event named token i, up to the
+// event naming token j > i, belongs to tokens i..j-1; with more than one of them ("of the"),
+// share the run out by each token's stand-alone phoneme count (espeak mnemonics), the last
+// taking the rest.
+std::vector<std::size_t> word_owners(const std::vector<Ph>& phs, EspeakSession& session, std::string_view text,
+                                     const std::vector<TextSpan>& spans) {
   std::vector<std::size_t> owner(phs.size());
   for (std::size_t a = 0; a < phs.size();) {
     std::size_t b = a;
@@ -267,8 +269,25 @@ SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options)
     }
     a = b;
   }
+  return owner;
+}
 
-  // The timeline: contiguous, pauses merged, two-phoneme spellings split.
+std::optional<PhonemeSpelling> spelling_of(const Ph& p) {
+  std::string spelled;
+  if (p.stress == Stress::Primary) spelled += '\'';
+  if (p.stress == Stress::Secondary) spelled += ',';
+  spelled += p.mnemonic;
+  auto spelling = from_espeak(spelled);
+  if (!spelling && p.mnemonic.size() > 1 && p.mnemonic.back() == ':')  // as in append_espeak_phonemes
+    spelling = from_espeak(spelled.substr(0, spelled.size() - 1));
+  return spelling;
+}
+
+// The timeline of `out.speech`: contiguous, pauses merged, two-phoneme spellings split; words
+// from the owners' tokens.
+void build_speech(const std::vector<Ph>& phs, const std::vector<std::size_t>& owner, std::string_view text,
+                  const std::vector<TextSpan>& spans, SynthesizedSpeech& out) {
+  const double rate = out.sample_rate;
   PhonemeTimeline timeline(MediaTime{0.0});
   std::vector<std::uint32_t> word_of_token(spans.size(), PhonemeEvent::kNoWord);
   for (std::size_t i = 0; i < phs.size(); ++i) {
@@ -283,13 +302,7 @@ SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options)
       timeline.add_pause(Phoneme::Silence, start, end);
       continue;
     }
-    std::string spelled;
-    if (p.stress == Stress::Primary) spelled += '\'';
-    if (p.stress == Stress::Secondary) spelled += ',';
-    spelled += p.mnemonic;
-    auto spelling = from_espeak(spelled);
-    if (!spelling && p.mnemonic.size() > 1 && p.mnemonic.back() == ':')  // as in append_espeak_phonemes
-      spelling = from_espeak(spelled.substr(0, spelled.size() - 1));
+    const std::optional<PhonemeSpelling> spelling = spelling_of(p);
     if (!spelling) {
       out.unmapped.push_back(p.mnemonic);
       timeline.add_pause(Phoneme::Silence, start, end);
@@ -309,6 +322,31 @@ SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options)
   }
   timeline.fill_to(out.speech.duration);
   out.speech.phonemes = std::move(timeline).finish(out.speech.words);
+}
+
+}  // namespace
+
+SynthesizedSpeech synthesize(std::string_view text, const SynthOptions& options) {
+  check_options(text, options);
+  const std::vector<TextSpan> spans = split_words(text);
+
+  SynthesizedSpeech out;
+  EspeakSession session;
+  session.set_voice(options.voice);
+  out.sample_rate = session.sample_rate();
+  out.speech.notation = "espeak";
+  if (spans.empty()) return out;
+
+  Collected collected;
+  const std::string trace_text = run_synthesis(session, text, options, collected);
+  const std::size_t total = collected.audio.size();
+  out.samples.resize(total);
+  for (std::size_t i = 0; i < total; ++i) out.samples[i] = static_cast<float>(collected.audio[i]) / 32768.0f;
+  out.speech.duration = MediaTime{static_cast<double>(total) / out.sample_rate};
+
+  std::vector<Ph> phs = phonemes_of(collected, text, spans, out.events);
+  out.stress_unmatched = assign_stress(phs, trace_text);
+  build_speech(phs, word_owners(phs, session, text, spans), text, spans, out);
   return out;
 }
 
