@@ -22,14 +22,18 @@ void sleep_until_ns(std::int64_t t) {
 
 UtterancePresenter::UtterancePresenter(AudioPlayback* playback, net::Publisher* publisher, double latency_ms,
                                        double fps, std::function<bool()> interrupted)
-    : playback_(playback), publisher_(publisher), latency_ms_(latency_ms), fps_(fps),
+    : playback_(playback),
+      publisher_(publisher),
+      latency_ms_(latency_ms),
+      fps_(fps),
       interrupted_(std::move(interrupted)) {}
 
 std::optional<std::int64_t> UtterancePresenter::due_ns(double t, std::uint64_t queue_start,
                                                        std::int64_t steady_start) const {
   if (playback_) {
     if (playback_->consumed() <= queue_start) return std::nullopt;
-    return playback_->presentation_ns(queue_start + static_cast<std::uint64_t>(t * playback_->sample_rate() + 0.5));
+    return playback_->presentation_ns(queue_start +
+                                      static_cast<std::uint64_t>(t * playback_->sample_rate() + 0.5));
   }
   if (publisher_) return steady_start + static_cast<std::int64_t>(t * 1e9);
   return 0;  // nothing to pace: files only
@@ -46,8 +50,9 @@ void UtterancePresenter::publish(const Frame& frame, std::int64_t due, std::int6
   if (!publisher_->submit(frame, due)) ++counts_.dropped_frames;
 }
 
-void UtterancePresenter::present(std::span<const float> samples, int sample_rate, std::span<const Frame> frames,
-                                 std::uint64_t first_index, double start_seconds, std::vector<Frame>& emitted) {
+void UtterancePresenter::present(std::span<const float> samples, int sample_rate,
+                                 std::span<const Frame> frames, std::uint64_t first_index,
+                                 double start_seconds, std::vector<Frame>& emitted) {
   std::vector<float> device_audio;
   std::uint64_t queue_start = 0;
   std::size_t queued = 0;
@@ -62,8 +67,10 @@ void UtterancePresenter::present(std::span<const float> samples, int sample_rate
     const double t = frames[k].t.seconds;
     const std::optional<std::int64_t> due = due_ns(t, queue_start, steady_start);
     if (!due || now_ns() < *due - lead) {
-      if (due) sleep_until_ns(*due - lead);
-      else std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      if (due)
+        sleep_until_ns(*due - lead);
+      else
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
       continue;
     }
     Frame f = frames[k];

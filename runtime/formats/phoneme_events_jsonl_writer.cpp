@@ -32,7 +32,8 @@ std::string phoneme_events_to_jsonl(const AlignedSpeech& speech, std::string_vie
   return out;
 }
 
-std::string recognized_events_to_jsonl(std::span<const PhonemeEvent> events, std::span<const double> available_seconds) {
+std::string recognized_events_to_jsonl(std::span<const PhonemeEvent> events,
+                                       std::span<const double> available_seconds) {
   if (available_seconds.size() != events.size())
     throw std::invalid_argument("recognized_events_to_jsonl: one available time per event");
   std::string out;

@@ -24,6 +24,7 @@ std::string phoneme_events_to_jsonl(const AlignedSpeech& speech, std::string_vie
 // (one per event); times to the microsecond, no words.
 //   {"phoneme":"AA0","start":0.037812,"end":0.187812,"available":0.313469}
 // Throws std::invalid_argument unless there is one available time per event.
-std::string recognized_events_to_jsonl(std::span<const PhonemeEvent> events, std::span<const double> available_seconds);
+std::string recognized_events_to_jsonl(std::span<const PhonemeEvent> events,
+                                       std::span<const double> available_seconds);
 
 }  // namespace jali

@@ -21,11 +21,15 @@ struct MemoryFile {
   sf_count_t position = 0;
 };
 
-sf_count_t memory_length(void* user) { return static_cast<sf_count_t>(static_cast<MemoryFile*>(user)->bytes.size()); }
+sf_count_t memory_length(void* user) {
+  return static_cast<sf_count_t>(static_cast<MemoryFile*>(user)->bytes.size());
+}
 
 sf_count_t memory_seek(sf_count_t offset, int whence, void* user) {
   auto& f = *static_cast<MemoryFile*>(user);
-  const sf_count_t base = whence == SEEK_SET ? 0 : whence == SEEK_CUR ? f.position : static_cast<sf_count_t>(f.bytes.size());
+  const sf_count_t base = whence == SEEK_SET   ? 0
+                          : whence == SEEK_CUR ? f.position
+                                               : static_cast<sf_count_t>(f.bytes.size());
   f.position = std::max<sf_count_t>(0, base + offset);
   return f.position;
 }

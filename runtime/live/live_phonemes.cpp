@@ -38,10 +38,14 @@ LivePhonemes::LivePhonemes(const LivePhonemesConfig& config, Engine& engine, std
 
 std::string LivePhonemes::description() const {
   switch (origin_) {
-    case PhonemeOrigin::Recognizer: return "phonemes recognized from the audio (pocketsphinx)";
-    case PhonemeOrigin::Stdin: return "phonemes from stdin";
-    case PhonemeOrigin::Osc: return "phonemes from " + osc_->description();
-    case PhonemeOrigin::None: break;
+    case PhonemeOrigin::Recognizer:
+      return "phonemes recognized from the audio (pocketsphinx)";
+    case PhonemeOrigin::Stdin:
+      return "phonemes from stdin";
+    case PhonemeOrigin::Osc:
+      return "phonemes from " + osc_->description();
+    case PhonemeOrigin::None:
+      break;
   }
   return "no phoneme input (mouth stays neutral)";
 }

@@ -34,9 +34,9 @@ PhonemeOrigin parse_phoneme_origin(std::string_view name);
 
 struct LivePhonemesConfig {
   PhonemeOrigin origin = PhonemeOrigin::Recognizer;
-  int sample_rate = 0;                        // Recognizer: the captured audio's rate
-  std::string listen = "127.0.0.1:39571";     // Osc: HOST:PORT
-  int fd = 0;                                 // Stdin: the descriptor read (standard input)
+  int sample_rate = 0;                             // Recognizer: the captured audio's rate
+  std::string listen = "127.0.0.1:39571";          // Osc: HOST:PORT
+  int fd = 0;                                      // Stdin: the descriptor read (standard input)
   PhonemeLinesIngest::BadLineHandler on_bad_line;  // Stdin: "stdin:LINE: what was wrong"
 };
 

@@ -31,7 +31,8 @@ std::string decode_live_phoneme_line(std::string_view line, LinePhonemes& out) {
   return {};
 }
 
-PhonemeLinesIngest::PhonemeLinesIngest(int fd, StreamInput& input, std::string origin, BadLineHandler on_bad_line)
+PhonemeLinesIngest::PhonemeLinesIngest(int fd, StreamInput& input, std::string origin,
+                                       BadLineHandler on_bad_line)
     : fd_(fd), input_(input), origin_(std::move(origin)), on_bad_line_(std::move(on_bad_line)) {}
 
 PhonemeLinesIngest::~PhonemeLinesIngest() { stop(); }

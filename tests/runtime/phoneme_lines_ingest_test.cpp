@@ -27,8 +27,10 @@ TEST_CASE("a live line's phonemes take its word_index and the word flags it stat
     REQUIRE(d.count == 1);
     return d.events[0];
   };
-  const PhonemeEvent a = one(R"({"phoneme":"HH","start":0.0,"end":0.1,"word":"hello","word_index":3,"word_first":true})");
-  const PhonemeEvent b = one(R"({"phoneme":"AH0","start":0.1,"end":0.2,"word":"hello","word_index":3,"word_last":true})");
+  const PhonemeEvent a =
+      one(R"({"phoneme":"HH","start":0.0,"end":0.1,"word":"hello","word_index":3,"word_first":true})");
+  const PhonemeEvent b =
+      one(R"({"phoneme":"AH0","start":0.1,"end":0.2,"word":"hello","word_index":3,"word_last":true})");
   const PhonemeEvent pause = one(R"({"phoneme":"sil","start":0.2,"end":0.3,"word":"hello","word_index":3})");
   const PhonemeEvent none = one(R"({"phoneme":"M","start":0.5,"end":0.6})");
   CHECK(a.word == 3);
@@ -62,7 +64,8 @@ TEST_CASE("a live line's phonemes take its word_index and the word flags it stat
   CHECK(d.events[1].word_last);
 }
 
-TEST_CASE("the lines ingest pushes good lines, reports bad ones and sees the end of its input", "[live][stdin]") {
+TEST_CASE("the lines ingest pushes good lines, reports bad ones and sees the end of its input",
+          "[live][stdin]") {
   engine::Engine engine;
   engine::StreamConfig sc;
   sc.pipeline.sample_rate = 16000;

@@ -21,7 +21,8 @@ using namespace jali;
 namespace {
 
 std::filesystem::path temp_file(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("jali-jsonl-writer-" + std::to_string(::getpid()) + "-" + name);
+  return std::filesystem::temp_directory_path() /
+         ("jali-jsonl-writer-" + std::to_string(::getpid()) + "-" + name);
 }
 
 // Writes `text` to a file and reads it back as any --phonemes file is read.
@@ -35,7 +36,8 @@ AlignedSpeech through_file(const std::string& text, const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("phoneme_events_to_jsonl reads back as the speech it was given, bit for bit", "[sources][jsonl][writer]") {
+TEST_CASE("phoneme_events_to_jsonl reads back as the speech it was given, bit for bit",
+          "[sources][jsonl][writer]") {
   for (const char* name : {"espeak_bilabial", "festival_slt_question", "flite_slt_fricative"}) {
     INFO(name);
     const AlignedSpeech original = read_textgrid_file(test::corpus(std::string(name) + ".TextGrid"));
@@ -70,7 +72,8 @@ TEST_CASE("phoneme_events_to_jsonl reads back as the speech it was given, bit fo
   }
 }
 
-TEST_CASE("recognized_events_to_jsonl reads back to the microsecond, with its available times", "[sources][jsonl][writer]") {
+TEST_CASE("recognized_events_to_jsonl reads back to the microsecond, with its available times",
+          "[sources][jsonl][writer]") {
   const AlignedSpeech aligned = read_textgrid_file(test::corpus("espeak_bilabial.TextGrid"));
   std::vector<double> available;
   for (const PhonemeEvent& e : aligned.phonemes) available.push_back(e.end.seconds + 0.125);
@@ -95,5 +98,6 @@ TEST_CASE("recognized_events_to_jsonl reads back to the microsecond, with its av
     written_available.push_back(std::stod(text.substr(at)));
   }
   CHECK(recognized_events_to_jsonl(back.phonemes, written_available) == text);
-  CHECK_THROWS_AS(recognized_events_to_jsonl(aligned.phonemes, std::vector<double>(1, 0.0)), std::invalid_argument);
+  CHECK_THROWS_AS(recognized_events_to_jsonl(aligned.phonemes, std::vector<double>(1, 0.0)),
+                  std::invalid_argument);
 }

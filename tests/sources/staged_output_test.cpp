@@ -39,13 +39,15 @@ std::vector<std::string> entries(const fs::path& dir) {
 
 std::vector<float> tone(std::size_t n, int rate) {
   std::vector<float> s(n);
-  for (std::size_t i = 0; i < n; ++i) s[i] = 0.5f * static_cast<float>(std::sin(2.0 * M_PI * 440.0 * i / rate));
+  for (std::size_t i = 0; i < n; ++i)
+    s[i] = 0.5f * static_cast<float>(std::sin(2.0 * M_PI * 440.0 * i / rate));
   return s;
 }
 
 }  // namespace
 
-TEST_CASE("a StagedFile shows nothing until committed, and leaves nothing when abandoned", "[sources][staged]") {
+TEST_CASE("a StagedFile shows nothing until committed, and leaves nothing when abandoned",
+          "[sources][staged]") {
   const fs::path dir = fresh_dir("abandon");
   const fs::path target = dir / "out.txt";
   {
@@ -88,7 +90,8 @@ TEST_CASE("write_wav_file writes a 16-bit WAV that reads back", "[sources][stage
   const AudioClip clip = read_audio_file(target.string());
   CHECK(clip.sample_rate == 22050);
   REQUIRE(clip.samples.size() == samples.size());
-  for (std::size_t i = 0; i < samples.size(); i += 97) CHECK(std::abs(clip.samples[i] - samples[i]) <= 1.0f / 32768.0f);
+  for (std::size_t i = 0; i < samples.size(); i += 97)
+    CHECK(std::abs(clip.samples[i] - samples[i]) <= 1.0f / 32768.0f);
   CHECK(fs::file_size(target) == 44 + 2 * samples.size());  // a plain RIFF header, then the samples
   fs::remove_all(dir);
 }

@@ -24,20 +24,23 @@ TEST_CASE("say --no-play: WAV, CSV and phonemes written whole, read back by rend
     CHECK(fs::file_size(f) > 0);
     CHECK_FALSE(jali::test::staged_temporary_left(f));
   }
-  const auto back = run_jali("render '" + wav.string() + "' --phonemes '" + phonemes.string() + "' --format csv");
+  const auto back =
+      run_jali("render '" + wav.string() + "' --phonemes '" + phonemes.string() + "' --format csv");
   INFO(back.err);
   CHECK(back.exit_code == 0);
   CHECK(back.out.rfind("t,ja,li,jaw,", 0) == 0);
   fs::remove_all(dir);
 }
 
-TEST_CASE("say --wav onto a target it cannot replace: an error, no temporary, no half file", "[say][staged]") {
+TEST_CASE("say --wav onto a target it cannot replace: an error, no temporary, no half file",
+          "[say][staged]") {
   const auto dir = jali::test::temp_dir("say-wav-blocked");
   const auto wav = dir / "say.wav";
   fs::create_directories(wav / "occupied");  // rename() cannot put a file over a non-empty folder
   const auto r = run_jali("say 'Hello.' --no-play --wav '" + wav.string() + "'");
   CHECK(r.exit_code == 2);
-  CHECK(r.err.find("jali say: error: " + wav.string() + ": cannot move output into place") != std::string::npos);
+  CHECK(r.err.find("jali say: error: " + wav.string() + ": cannot move output into place") !=
+        std::string::npos);
   CHECK_FALSE(jali::test::staged_temporary_left(wav));
   CHECK(fs::is_directory(wav / "occupied"));
   fs::remove_all(dir);
