@@ -22,7 +22,16 @@ struct Segment {
   bool same(const Segment& o) const { return sf == o.sf && ef == o.ef && label == o.label; }
 };
 
-// The decoder's current best path (partial during an utterance, final after ps_end_utt).
+// The decoder's current best path (partial during an utterance, final after ps_end_utt), in
+// frames of the current utterance.
+//
+// ps_seg_frames adds a stream offset to the search's utterance frames: the front end's estimate
+// of where speech began in the stream (its voice-activity start, less -vad_prespeech frames),
+// which stays 0 in a stream's first utterance but is about the stream position in every later
+// one, and is only known some frames into the utterance. The search itself starts every
+// utterance at frame 0 and its backtrace always reaches back to it, so the first segment of a
+// path starts at frame 0 plus that offset: subtracting it gives utterance frames whatever the
+// offset is at the moment of reading.
 void read_segments(ps_decoder_t* ps, std::vector<Segment>& out) {
   out.clear();
   for (ps_seg_t* s = ps_seg_iter(ps); s != nullptr; s = ps_seg_next(s)) {
@@ -31,6 +40,12 @@ void read_segments(ps_decoder_t* ps, std::vector<Segment>& out) {
     seg.label = w != nullptr ? w : "";
     ps_seg_frames(s, &seg.sf, &seg.ef);
     out.push_back(std::move(seg));
+  }
+  if (out.empty()) return;
+  const int stream_offset = out.front().sf;
+  for (Segment& seg : out) {
+    seg.sf -= stream_offset;
+    seg.ef -= stream_offset;
   }
 }
 
