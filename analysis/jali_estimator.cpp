@@ -12,9 +12,13 @@ namespace jali {
 
 namespace {
 
+// A vowel the source knows no stress for (phone recognizer) counts as stressed: every vowel and
+// the fricatives and plosives next to one are measured, so the field follows the voice's loudness
+// and pitch instead of staying at its initial value.
 bool stressed_vowel(const PhonemeEvent& e, const JaliEstimatorConfig& c) {
   return is(e.phoneme, kVowel) &&
-         (e.stress == Stress::Primary || (c.secondary_stress_counts && e.stress == Stress::Secondary));
+         (!e.stress_known || e.stress == Stress::Primary ||
+          (c.secondary_stress_counts && e.stress == Stress::Secondary));
 }
 
 std::optional<CandidateKind> classify(const PhonemeEvent* prev, const PhonemeEvent& cur,
@@ -27,6 +31,13 @@ std::optional<CandidateKind> classify(const PhonemeEvent* prev, const PhonemeEve
   if (!next_known) return std::nullopt;
   if (next && stressed_vowel(*next, c)) return kind;
   return CandidateKind::None;
+}
+
+// A recognized vowel without a voiced frame is a misheard consonant or breath (the audio has no
+// vowel there): it gives no key and no statistics. Aligned vowels are trusted (measured by their
+// intensity alone when unvoiced).
+bool measurable_vowel(const PhonemeEvent& e, const PhonemeMeasurement& m) {
+  return m.intensity_db.count > 0 && (e.stress_known || m.f0_hz.count > 0);
 }
 
 void require(bool ok, const char* field, const char* expected) {
@@ -125,7 +136,7 @@ std::size_t JaliEstimator::poll(std::span<JaliKey> out) noexcept {
     if (!measurer_.covers(e.end)) break;  // audio not analysed yet
     const PhonemeMeasurement m = measurer_.measure(e.start, e.end);
     bool keyed = false;
-    if (*kind == CandidateKind::Vowel && m.intensity_db.count > 0) {
+    if (*kind == CandidateKind::Vowel && measurable_vowel(e, m)) {
       const double zi = z(stats_.vowel_intensity, m.intensity_db.mean, config_.prior_intensity_stdev_db,
                           config_.min_intensity_stdev_db, e.start, last_t_[0]);
       double zl = zi;
@@ -196,7 +207,7 @@ std::vector<JaliKey> estimate_jali_keys(std::span<const PhonemeEvent> events,
     if (!kind || *kind == CandidateKind::None) continue;
     const auto m = measure_frames(frames, events[i].start, events[i].end, true);
     if (*kind == CandidateKind::Vowel) {
-      if (m.intensity_db.count > 0) {
+      if (measurable_vowel(events[i], m)) {
         stats.vowel_intensity.add(m.intensity_db.mean);
         if (m.f0_hz.count > 0) stats.vowel_pitch.add(m.f0_hz.mean);
       }

@@ -38,6 +38,9 @@ struct PhonemeEvent {
   bool word_first = false;       // first phoneme of its word
   bool word_last = false;        // last phoneme of its word (habit 8 looks back here)
   bool destressed_word = false;  // the word is a de-stressed function word (convention 2)
+  // false: the source knows no lexical stress (the phone recognizer), so `stress` None says
+  // nothing about the vowel; the JA/LI estimator then measures every vowel (docs/analysis.md).
+  bool stress_known = true;
 };
 
 }  // namespace jali

@@ -104,12 +104,12 @@ struct PhoneRecognizer::Impl {
     if (seg.sf < committed_frame) ++counters.clipped_segments;
     if (!(end > start + 1e-9)) return;  // nothing left of it after clipping
     PhonemeEvent e;
+    e.stress_known = false;  // allphone knows no lexical stress
     if (!seg.label.empty() && seg.label.front() == '+') {
       ++counters.filler_segments;
       e.phoneme = Phoneme::Silence;
     } else if (auto sp = from_arpabet(seg.label); sp && sp->count == 1) {
       e.phoneme = sp->items[0].phoneme;
-      e.stress = Stress::None;  // allphone knows no lexical stress
     } else {
       ++counters.unknown_segments;
       e.phoneme = Phoneme::Silence;

@@ -14,7 +14,8 @@
 //
 // Events: contiguous in media time (each starts where the previous ended; the first at 0, the
 // last ends at the end of the audio), Silence for pauses and for pocketsphinx's noise fillers.
-// The recognizer knows no words and no stress: word = kNoWord, stress None, destressed false.
+// The recognizer knows no words and no stress: word = kNoWord, stress None, destressed false,
+// stress_known false (the JA/LI estimator then measures every voiced vowel).
 // Consecutive Silence events can occur (a pause split by the stability rule); recognize_clip()
 // merges them.
 //
