@@ -16,9 +16,8 @@ namespace {
 // the fricatives and plosives next to one are measured, so the field follows the voice's loudness
 // and pitch instead of staying at its initial value.
 bool stressed_vowel(const PhonemeEvent& e, const JaliEstimatorConfig& c) {
-  return is(e.phoneme, kVowel) &&
-         (!e.stress_known || e.stress == Stress::Primary ||
-          (c.secondary_stress_counts && e.stress == Stress::Secondary));
+  return is(e.phoneme, kVowel) && (!e.stress_known || e.stress == Stress::Primary ||
+                                   (c.secondary_stress_counts && e.stress == Stress::Secondary));
 }
 
 std::optional<CandidateKind> classify(const PhonemeEvent* prev, const PhonemeEvent& cur,

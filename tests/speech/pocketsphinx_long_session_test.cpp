@@ -19,9 +19,9 @@ using namespace jali::speech;
 
 namespace {
 
-constexpr int kRate = 16000;        // every utterance is resampled to one rate to be joined
+constexpr int kRate = 16000;         // every utterance is resampled to one rate to be joined
 constexpr std::size_t kBlock = 160;  // 10 ms
-constexpr double kFrame = 0.01;     // scoring frames
+constexpr double kFrame = 0.01;      // scoring frames
 constexpr int kRounds = 8;
 
 std::vector<float> to_16k(const AudioClip& clip) {
@@ -99,8 +99,9 @@ TEST_CASE("recognizer: a stream of several minutes keeps event timing and accura
       append_shifted(truth, corpus[p].truth.phonemes, offset);
       append_shifted(alone, alone_events[p], offset);
       joined.insert(joined.end(), parts[p].begin(), parts[p].end());
-      spans.emplace_back(static_cast<std::size_t>(std::ceil(offset / kFrame)),
-                         static_cast<std::size_t>(std::floor(static_cast<double>(joined.size()) / kRate / kFrame)));
+      spans.emplace_back(
+          static_cast<std::size_t>(std::ceil(offset / kFrame)),
+          static_cast<std::size_t>(std::floor(static_cast<double>(joined.size()) / kRate / kFrame)));
       const double pause = 0.6 + 0.1 * ((k * 7) % 10);
       joined.insert(joined.end(), static_cast<std::size_t>(pause * kRate), 0.0f);
     }
@@ -120,13 +121,16 @@ TEST_CASE("recognizer: a stream of several minutes keeps event timing and accura
   for (const auto& t : run.events) {
     if (t.event.phoneme == Phoneme::Silence) continue;
     const double lag = 1000.0 * (t.available - t.event.end);
-    if (t.event.end.seconds <= run.restarts.front()) before.ms.push_back(lag);
-    else if (t.event.start.seconds >= run.restarts.front()) after.ms.push_back(lag);
+    if (t.event.end.seconds <= run.restarts.front())
+      before.ms.push_back(lag);
+    else if (t.event.start.seconds >= run.restarts.front())
+      after.ms.push_back(lag);
   }
-  std::printf("long session: %.1f s, %zu restarts (first at %.2f s); lag of spoken phonemes before the first "
-              "restart p50 %.0f ms p90 %.0f ms (%zu), after p50 %.0f ms p90 %.0f ms (%zu)\n",
-              duration, run.restarts.size(), run.restarts.front(), before.p50(), before.p90(), before.ms.size(),
-              after.p50(), after.p90(), after.ms.size());
+  std::printf(
+      "long session: %.1f s, %zu restarts (first at %.2f s); lag of spoken phonemes before the first "
+      "restart p50 %.0f ms p90 %.0f ms (%zu), after p50 %.0f ms p90 %.0f ms (%zu)\n",
+      duration, run.restarts.size(), run.restarts.front(), before.p50(), before.p90(), before.ms.size(),
+      after.p50(), after.p90(), after.ms.size());
   REQUIRE(before.ms.size() >= 50);
   CHECK(std::abs(after.p50() - before.p50()) <= 15.0);
   CHECK(std::abs(after.p90() - before.p90()) <= 30.0);

@@ -45,8 +45,8 @@ TEST_CASE("recognized vowels of unknown stress are JA/LI candidates, aligned uns
   const JaliEstimatorConfig config;
   for (const bool known : {true, false}) {
     // s AX t: an unstressed (or, recognized, unknown-stress) vowel between a fricative and a plosive.
-    const std::vector<PhonemeEvent> events = {ev(Phoneme::s, 0.0, 0.1, known), ev(Phoneme::AX, 0.1, 0.2, known),
-                                              ev(Phoneme::t, 0.2, 0.3, known)};
+    const std::vector<PhonemeEvent> events = {
+        ev(Phoneme::s, 0.0, 0.1, known), ev(Phoneme::AX, 0.1, 0.2, known), ev(Phoneme::t, 0.2, 0.3, known)};
     const auto expect_vowel = known ? CandidateKind::None : CandidateKind::Vowel;
     const auto expect_fricative = known ? CandidateKind::None : CandidateKind::Fricative;
     const auto expect_plosive = known ? CandidateKind::None : CandidateKind::Plosive;
@@ -65,8 +65,10 @@ TEST_CASE("a recognized vowel without a voiced frame gives no JA/LI key", "[spee
   const auto audio = frames(0.6, 0.3, 0.4);
   for (const bool known : {true, false}) {
     const std::vector<PhonemeEvent> events = {
-        ev(Phoneme::m, 0.0, 0.1, known), ev(Phoneme::AE, 0.1, 0.2, known, known ? Stress::Primary : Stress::None),
-        ev(Phoneme::m, 0.2, 0.3, known), ev(Phoneme::EH, 0.3, 0.4, known, known ? Stress::Primary : Stress::None),
+        ev(Phoneme::m, 0.0, 0.1, known),
+        ev(Phoneme::AE, 0.1, 0.2, known, known ? Stress::Primary : Stress::None),
+        ev(Phoneme::m, 0.2, 0.3, known),
+        ev(Phoneme::EH, 0.3, 0.4, known, known ? Stress::Primary : Stress::None),
         ev(Phoneme::m, 0.4, 0.6, known)};
     for (const StatsMode mode : {StatsMode::Running, StatsMode::Global}) {
       const auto keys = estimate_jali_keys(events, audio, mode, config);

@@ -68,8 +68,10 @@ TEST_CASE("jali stream, recognized phonemes: JA/LI higher over the loud half of 
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("jali stream, recognized phonemes: JA/LI follow loudness alone (an utterance at -20 dB, then at full level)",
-          "[stream][recognizer][jali]") {
+TEST_CASE(
+    "jali stream, recognized phonemes: JA/LI follow loudness alone (an utterance at -20 dB, then at full "
+    "level)",
+    "[stream][recognizer][jali]") {
   const auto dir = jali::test::temp_dir("stream-rec-jali-level");
   SF_INFO in_info{};
   SNDFILE* in = sf_open(jali::test::corpus("human_librivox_0880.wav").c_str(), SFM_READ, &in_info);
