@@ -23,9 +23,22 @@ void StreamingCoarticulator::pump() noexcept {
 
 CoarticulationSolver::PushResult StreamingCoarticulator::push(const PhonemeEvent& e) noexcept {
   const auto r = solver_.push(e);
+  if (r == CoarticulationSolver::PushResult::Accepted) pushed_end_ = e.end;
   pump();
   if (preview_) preview_->stale = true;
   return r;
+}
+
+void StreamingCoarticulator::clear_tentative() noexcept {
+  if (tentative_count_ == 0) return;
+  tentative_count_ = 0;
+  if (preview_) preview_->stale = true;
+}
+
+void StreamingCoarticulator::add_tentative(const PhonemeEvent& e) noexcept {
+  if (!preview_ || tentative_count_ == tentative_.size()) return;
+  tentative_[tentative_count_++] = e;
+  preview_->stale = true;
 }
 
 void StreamingCoarticulator::finish() noexcept {
@@ -36,6 +49,8 @@ void StreamingCoarticulator::finish() noexcept {
 void StreamingCoarticulator::reset() noexcept {
   solver_.reset();
   sampler_.reset();
+  tentative_count_ = 0;
+  pushed_end_ = MediaTime{-1e300};
   if (preview_) preview_->stale = true;
 }
 
@@ -46,6 +61,13 @@ void StreamingCoarticulator::rebuild_preview() noexcept {
   p.stale = false;
   p.sampler.assign_pulses(sampler_);
   if (!p.solver.assign_state(solver_) || p.solver.finished()) return;
+  MediaTime end = pushed_end_;
+  for (std::size_t i = 0; i < tentative_count_; ++i) {
+    PhonemeEvent e = tentative_[i];
+    if (!(e.end > end)) continue;  // already covered by final input
+    if (e.start < end) e.start = end;
+    if (p.solver.push(e) == CoarticulationSolver::PushResult::Accepted) end = e.end;
+  }
   p.solver.finish();
   for (;;) {
     const std::size_t n = p.solver.drain(scratch_);

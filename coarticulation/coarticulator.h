@@ -11,7 +11,13 @@
 // input ends here: every phoneme known so far contributes its articulation as if it were the
 // last one. The copy is remade (buffers reused, no allocation) only after a push. Later input
 // may still change those frames (they stay provisional); final frames are unaffected.
+//
+// Tentative phonemes (a recognizer's tail that is heard but not yet stable, the last one still
+// open): shown by the preview only, after the pushed input, as if they were its end; the next
+// set replaces them. They let a provisional frame show a phoneme from the moment it is heard,
+// long before its end (and its final event) is known. Final frames never see them.
 #include <array>
+#include <span>
 #include <optional>
 
 #include "coarticulation/frame_sampler.h"
@@ -27,6 +33,14 @@ class StreamingCoarticulator {
                          bool preview = false);
 
   CoarticulationSolver::PushResult push(const PhonemeEvent& e) noexcept;
+  // Replaces the tentative phonemes (at most kMaxTentative kept, in time order). Those that end
+  // before the pushed input does are left out when the preview is made, and one that straddles
+  // its end is shown from there. Ignored without preview.
+  void clear_tentative() noexcept;
+  void add_tentative(const PhonemeEvent& e) noexcept;
+  std::size_t tentative_count() const noexcept { return tentative_count_; }
+  static constexpr std::size_t kMaxTentative = 16;
+
   void finish() noexcept;
   void reset() noexcept;
 
@@ -51,6 +65,9 @@ class StreamingCoarticulator {
     bool stale = true;  // a push happened since it was made
   };
   std::optional<Preview> preview_;
+  std::array<PhonemeEvent, kMaxTentative> tentative_{};
+  std::size_t tentative_count_ = 0;
+  MediaTime pushed_end_{-1e300};  // end of the last accepted push
   std::array<Articulation, 32> scratch_{};
   std::array<Constraint, 32> cscratch_{};
 };

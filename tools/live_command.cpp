@@ -21,6 +21,7 @@
 #include "runtime/engine/engine.h"
 #include "runtime/live/live_phonemes.h"
 #include "runtime/rt/wall_clock.h"
+#include "runtime/speech/pocketsphinx_recognizer.h"
 #include "runtime/sinks/frame_file_sink.h"
 #include "tools/command.h"
 #include "tools/cpu_latency_option.h"
@@ -70,8 +71,8 @@ std::optional<int> parse_live_options(int argc, char** argv, LiveOptions& o) {
   app.add_option("--listen", o.listen, "with --phonemes-from osc: HOST:PORT to receive OSC phoneme events on");
   jali::cli::add_sink_options(app, o.sinks, "show a live JA/LI and viseme meter on stderr");
   app.add_option("--latency", o.latency_ms,
-                 "look-ahead L in ms (default: 275 with the recognizer, whose events come ~130 ms after each "
-                 "phoneme's end; 40 otherwise)")
+                 "look-ahead L in ms (default: 90 with the recognizer, whose phonemes are shown as soon as "
+                 "they are heard; 40 otherwise)")
       ->check(CLI::Range(0.0, 10000.0));
   app.add_option("--deadline", o.deadline_ms, "processing deadline D in ms")->check(CLI::Range(0.001, 10000.0));
   app.add_option("--fps", o.fps, "frames per second")->check(CLI::Range(1.0, 1000.0));
@@ -89,13 +90,10 @@ std::optional<int> parse_live_options(int argc, char** argv, LiveOptions& o) {
   return std::nullopt;
 }
 
-// The recognizer makes a phoneme known ~130 ms (p50, p99 ~240 ms) after its end: with a short
-// look-ahead most frames are out before their phoneme arrives and stay neutral or provisional.
-// 275 ms is the shortest with the best frame agreement on the dev corpus (docs/recognition.md,
-// `tools_tests "[.sweep]"`, with the streaming preview: 16 % at 40 ms, 38 % at 200 ms, 46.9 % at
-// 275 ms, 45.6 % from 500 ms on).
+// The recognizer makes a phoneme final ~130 ms after its end, but its tentative sets show it as
+// soon as it is heard: kRecognizedLookAheadMs is the shortest look-ahead at the best accuracy.
 double look_ahead_ms(const LiveOptions& o) {
-  return o.latency_ms.value_or(o.phonemes_from == "recognizer" ? 275.0 : 40.0);
+  return o.latency_ms.value_or(o.phonemes_from == "recognizer" ? jali::speech::kRecognizedLookAheadMs : 40.0);
 }
 
 // Throws DeviceError naming the devices found (e.g. none: no microphone, no sound server), and

@@ -44,7 +44,8 @@ namespace {
 struct StreamOptions {
   std::vector<std::string> audio_paths, phoneme_paths;
   std::string phonemes_out;
-  double latency_ms = 0.0, aligner_lag_ms = 0.0, deadline_ms = 2.0, fps = 60.0;
+  std::optional<double> latency_ms;
+  double aligner_lag_ms = 0.0, deadline_ms = 2.0, fps = 60.0;
   bool realtime = false;
   std::string csv_path, jsonl_path;
   jali::cli::SinkOptions sinks;
@@ -58,6 +59,10 @@ struct StreamOptions {
   bool constant_jali = false;
 
   bool recognized() const { return phoneme_paths.empty(); }
+  // Recognized phonemes come ~130 ms after their end, heard (tentative) at once: a short look-ahead.
+  double look_ahead_ms() const {
+    return latency_ms.value_or(recognized() ? jali::speech::kRecognizedLookAheadMs : 0.0);
+  }
 };
 
 // Fills `o` from the command line; a value when the command ends here (help, a usage error).
@@ -68,7 +73,8 @@ std::optional<int> parse_stream_options(int argc, char** argv, StreamOptions& o)
                  "aligned phonemes (TextGrid or JSON lines), one per AUDIO (none: recognize them from the audio)");
   app.add_option("--phonemes-out", o.phonemes_out,
                  "without --phonemes: write the recognized events as JSON lines (several AUDIO: OUT.s<i>.jsonl)");
-  app.add_option("--latency", o.latency_ms, "look-ahead L in ms: frame k is computed once audio up to t_k + L arrived")
+  app.add_option("--latency", o.latency_ms, "look-ahead L in ms: frame k is computed once audio up to t_k + L arrived "
+                 "(default: 90 with recognized phonemes, 0 with --phonemes)")
       ->check(CLI::Range(0.0, 10000.0));
   app.add_option("--aligner-lag", o.aligner_lag_ms, "a phoneme is released at its end time + this (ms)")
       ->check(CLI::Range(0.0, 60000.0));
@@ -138,6 +144,8 @@ struct Input {
   // availability) and its lag (available - end, ms).
   std::vector<std::uint64_t> release;
   std::vector<double> lags_ms;
+  std::vector<jali::engine::PhonemeKind> kinds;  // final, or a tentative set's
+  std::size_t final_events = 0;
   double recognize_seconds = 0.0;  // wall time the recognition took
 };
 
@@ -147,13 +155,19 @@ struct Input {
 void recognize(Input& in, std::size_t block) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<jali::speech::TimedPhonemeEvent> timed;
-  jali::speech::recognize_clip(in.clip, jali::speech::RecognizerConfig{}, block, &timed);
+  jali::speech::RecognizerConfig config;
+  config.tentative = true;  // the unstable tail, shown by provisional frames as soon as heard
+  jali::speech::recognize_clip(in.clip, config, block, &timed);
   in.speech = jali::AlignedSpeech{};
   in.speech.notation = "arpabet";
   in.speech.duration = jali::MediaTime{in.clip.duration_seconds()};
   for (const auto& t : timed) {
     in.speech.phonemes.push_back(t.event);
     in.release.push_back(static_cast<std::uint64_t>(std::llround(t.available.seconds * in.clip.sample_rate)));
+    using jali::engine::PhonemeKind;
+    in.kinds.push_back(!t.tentative ? PhonemeKind::Final : t.first ? PhonemeKind::TentativeFirst : PhonemeKind::Tentative);
+    if (t.tentative) continue;
+    ++in.final_events;
     in.lags_ms.push_back(1000.0 * (t.available - t.event.end));
   }
   in.recognize_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -164,8 +178,13 @@ void recognize(Input& in, std::size_t block) {
 // file back. Written whole through the staged writer: a failure leaves no half-written file.
 void write_recognized(const Input& in, const std::string& path) {
   std::vector<double> available;
-  for (const std::uint64_t sample : in.release) available.push_back(static_cast<double>(sample) / in.clip.sample_rate);
-  jali::write_output(path, jali::recognized_events_to_jsonl(in.speech.phonemes, available));
+  std::vector<jali::PhonemeEvent> finals;  // tentative sets are not written
+  for (std::size_t i = 0; i < in.speech.phonemes.size(); ++i) {
+    if (in.kinds[i] != jali::engine::PhonemeKind::Final) continue;
+    finals.push_back(in.speech.phonemes[i]);
+    available.push_back(static_cast<double>(in.release[i]) / in.clip.sample_rate);
+  }
+  jali::write_output(path, jali::recognized_events_to_jsonl(finals, available));
 }
 
 std::unique_ptr<Input> load_aligned_input(const std::string& audio_path, const std::string& phoneme_path) {
@@ -216,7 +235,7 @@ jali::engine::StreamConfig replay_stream_config(const StreamOptions& o, int samp
   jali::engine::StreamConfig sc;
   sc.pipeline.sample_rate = sample_rate;
   sc.pipeline.fps = o.fps;
-  sc.pipeline.latency = o.latency_ms / 1000.0;
+  sc.pipeline.latency = o.look_ahead_ms() / 1000.0;
   sc.pipeline.stats = jali::StatsMode::Running;
   sc.pipeline.ja_override = o.ja;
   sc.pipeline.li_override = o.li;
@@ -254,7 +273,7 @@ void print_recognizer_stats(const std::vector<std::unique_ptr<Input>>& inputs) {
     std::fprintf(stderr,
                  "jali stream: recognizer: %s: %zu events, lag p50 %.0f ms, p99 %.0f ms (event available - "
                  "phoneme end), recognized in %.3f s\n",
-                 in->audio_path.c_str(), in->speech.phonemes.size(), jali::speech::quantile(in->lags_ms, 0.5),
+                 in->audio_path.c_str(), in->final_events, jali::speech::quantile(in->lags_ms, 0.5),
                  jali::speech::quantile(in->lags_ms, 0.99), in->recognize_seconds);
 }
 
@@ -279,12 +298,12 @@ int run_stream(int argc, char** argv) {
     const Input& in = input_of_stream(inputs, i);
     ids.push_back(engine.add_stream(replay_stream_config(o, in.clip.sample_rate)));
     replay.push_back({&engine.input(ids.back()), in.clip.samples, in.speech.phonemes, o.aligner_lag_ms / 1000.0,
-                      in.release});
+                      in.release, in.kinds});
     media_seconds += in.clip.duration_seconds();
   }
   sink = jali::sinks::make_frame_file_sink(o.csv_path, o.jsonl_path, ids);
   engine.add_sink(*sink);
-  osc_and_meter.attach(o.sinks, engine, o.fps, o.latency_ms);
+  osc_and_meter.attach(o.sinks, engine, o.fps, o.look_ahead_ms());
   jali::engine::ReplayFeeder feeder(std::move(replay), replay_config(o));
 
   jali::cli::RunSignals signals(true);

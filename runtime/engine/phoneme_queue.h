@@ -15,9 +15,14 @@ namespace jali::engine {
 // (live ingest). Otherwise the worker hands it to the pipeline just before audio sample
 // `release_sample` (file replay simulating an aligner: end time + aligner lag), which makes
 // replay deterministic whatever the thread timing.
+// `kind`: a final event, or a tentative one (VoicePipeline::push_tentative): TentativeFirst
+// starts a new tentative set.
+enum class PhonemeKind : std::uint8_t { Final, TentativeFirst, Tentative };
+
 struct TimedPhoneme {
   PhonemeEvent event;
   std::uint64_t release_sample = 0;
+  PhonemeKind kind = PhonemeKind::Final;
 };
 
 using PhonemeQueue = BoundedQueue<TimedPhoneme>;

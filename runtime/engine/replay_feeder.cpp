@@ -28,6 +28,8 @@ ReplayFeeder::ReplayFeeder(std::vector<ReplayStream> streams, ReplayConfig confi
     c.stream = s;
     if (!s.release_samples.empty() && s.release_samples.size() != s.phonemes.size())
       throw std::invalid_argument("replay: release_samples must hold one sample per phoneme");
+    if (!s.kinds.empty() && s.kinds.size() != s.phonemes.size())
+      throw std::invalid_argument("replay: kinds must hold one kind per phoneme");
     const double rate = s.input->sample_rate();
     if (!s.release_samples.empty()) {
       c.release.assign(s.release_samples.begin(), s.release_samples.end());
@@ -95,7 +97,12 @@ bool ReplayFeeder::push_block(Cursor& c, std::int64_t now_ns) noexcept {
   // ingest is not the audio thread), so the worker holds them when the audio comes.
   while (c.next_phoneme < c.release.size() &&
          (c.release[c.next_phoneme] < block_end || block_end == total)) {
-    in.push_phoneme(c.stream.phonemes[c.next_phoneme], c.release[c.next_phoneme]);
+    const PhonemeEvent& e = c.stream.phonemes[c.next_phoneme];
+    const PhonemeKind kind = c.stream.kinds.empty() ? PhonemeKind::Final : c.stream.kinds[c.next_phoneme];
+    if (kind == PhonemeKind::Final)
+      in.push_phoneme(e, c.release[c.next_phoneme]);
+    else
+      in.push_tentative(e, kind == PhonemeKind::TentativeFirst, c.release[c.next_phoneme]);
     ++c.next_phoneme;
   }
   if (n > 0) {

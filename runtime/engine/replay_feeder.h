@@ -43,6 +43,9 @@ struct ReplayStream {
   // Optional: the sample before which each phoneme is released (one per phoneme, non-decreasing;
   // must outlive the feeder). Empty: end time + aligner_lag_seconds.
   std::span<const std::uint64_t> release_samples;
+  // Optional: each phoneme's kind (one per phoneme): tentative sets (a recognizer's unstable
+  // tail) go to StreamInput::push_tentative. Empty: all final.
+  std::span<const PhonemeKind> kinds;
 };
 
 // One wake of the real-time feeder, for a trace (ReplayConfig::tick_trace_capacity): when it

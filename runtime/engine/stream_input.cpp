@@ -40,6 +40,14 @@ bool StreamInput::push_phoneme(const PhonemeEvent& event, std::uint64_t release_
   return ok;
 }
 
+bool StreamInput::push_tentative(const PhonemeEvent& event, bool first,
+                                 std::uint64_t release_sample) noexcept {
+  const auto kind = first ? PhonemeKind::TentativeFirst : PhonemeKind::Tentative;
+  const bool ok = phonemes_.try_push(TimedPhoneme{event, release_sample, kind});
+  if (ok) inbox_.mark(slot_);
+  return ok;
+}
+
 bool StreamInput::push_control(const StreamControl& control) noexcept {
   const bool ok = controls_.try_push(control);
   if (ok) inbox_.mark(slot_);

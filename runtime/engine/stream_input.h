@@ -58,6 +58,9 @@ class StreamInput {
 
   // Any ingest thread. release_sample: see TimedPhoneme (0 = use on arrival). False: dropped.
   bool push_phoneme(const PhonemeEvent& event, std::uint64_t release_sample = 0) noexcept;
+  // Any ingest thread: a tentative phoneme (VoicePipeline::push_tentative), released like a
+  // final one. `first` starts a new set. False: dropped.
+  bool push_tentative(const PhonemeEvent& event, bool first, std::uint64_t release_sample = 0) noexcept;
   // Any thread. Never blocks; false: dropped (queue full). The value is checked by the worker
   // (out of range: rejected and counted in StreamStats::controls_rejected).
   bool push_control(const StreamControl& control) noexcept;

@@ -268,7 +268,10 @@ void Worker::release_due(EngineStream& s, bool all) noexcept {
   while (s.held_count > 0) {
     const TimedPhoneme& p = s.held[s.held_head];
     if (!all && p.release_sample > s.fed_samples) break;
-    s.pipeline.push_phoneme(p.event);  // rejections are counted by the pipeline
+    if (p.kind == PhonemeKind::Final)
+      s.pipeline.push_phoneme(p.event);  // rejections are counted by the pipeline
+    else
+      s.pipeline.push_tentative(p.event, p.kind == PhonemeKind::TentativeFirst);
     s.held_head = (s.held_head + 1) % cap;
     --s.held_count;
     pushed = true;

@@ -19,6 +19,7 @@ LivePhonemes::LivePhonemes(const LivePhonemesConfig& config, Engine& engine, std
     case PhonemeOrigin::Recognizer: {
       speech::RecognizerFeedConfig fc;
       fc.recognizer.sample_rate = config.sample_rate;
+      fc.recognizer.tentative = true;  // heard phonemes reach provisional frames at once
       feed_ = std::make_unique<speech::RecognizerFeed>(fc, input_);
       break;
     }

@@ -23,6 +23,9 @@ RecognizedEventSink stream_sink(engine::StreamInput& stream) {
 
 RecognizerFeed::RecognizerFeed(const RecognizerFeedConfig& config, engine::StreamInput& stream)
     : RecognizerFeed(config, stream_sink(stream)) {
+  tentative_sink_ = [&stream](const PhonemeEvent& e, bool first, std::uint64_t release) {
+    return stream.push_tentative(e, first, release);
+  };
   if (stream.sample_rate() != config.recognizer.sample_rate)
     throw std::invalid_argument("recognizer feed: the recognizer's sample rate differs from the stream's");
 }
@@ -66,6 +69,10 @@ void RecognizerFeed::emit_pending() {
   recognizer_.pop_events(pending_);
   for (const TimedPhonemeEvent& t : pending_) {
     const auto release = static_cast<std::uint64_t>(std::llround(t.available.seconds * sample_rate_));
+    if (t.tentative) {
+      if (tentative_sink_) tentative_sink_(t.event, t.first, release);
+      continue;
+    }
     events_.fetch_add(1, std::memory_order_relaxed);
     if (!sink_(t.event, release)) refused_.fetch_add(1, std::memory_order_relaxed);
     std::lock_guard<std::mutex> lock(lag_mutex_);

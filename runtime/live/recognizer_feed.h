@@ -60,6 +60,9 @@ struct RecognizerFeedStats {
 
 // Where the events go: returns false if the event was refused (counted).
 using RecognizedEventSink = std::function<bool(const PhonemeEvent& event, std::uint64_t release_sample)>;
+// Tentative events (RecognizerConfig::tentative): `first` starts a new set.
+using TentativeEventSink =
+    std::function<bool(const PhonemeEvent& event, bool first, std::uint64_t release_sample)>;
 
 class RecognizerFeed {
  public:
@@ -91,6 +94,7 @@ class RecognizerFeed {
 
   PhoneRecognizer recognizer_;
   RecognizedEventSink sink_;
+  TentativeEventSink tentative_sink_;  // none: tentative sets are not passed on
   rt::SpscAudioRing ring_;
   engine::Wakeup wakeup_;
   std::thread thread_;

@@ -276,6 +276,13 @@ bool VoicePipeline::push_phoneme(const PhonemeEvent& event) noexcept {
   return true;
 }
 
+void VoicePipeline::push_tentative(const PhonemeEvent& event, bool first) noexcept {
+  Impl& p = *impl_;
+  if (p.finished) return;
+  if (first) p.coarticulator.clear_tentative();
+  p.coarticulator.add_tentative(event);
+}
+
 void VoicePipeline::push_audio(std::span<const float> samples) noexcept {
   Impl& p = *impl_;
   if (p.finished) return;

@@ -79,6 +79,10 @@ class VoicePipeline {
   // Phoneme events in media-time order (start of each ≥ end of the previous, as aligners emit).
   // Returns false (and counts) when the event is rejected.
   bool push_phoneme(const PhonemeEvent& event) noexcept;
+  // A tentative phoneme (heard, not final: a recognizer's unstable tail, the last one open):
+  // shown by provisional frames only, until the next set. `first` starts a new set, replacing
+  // the previous one. Needs a look-ahead with the provisional preview; ignored otherwise.
+  void push_tentative(const PhonemeEvent& event, bool first) noexcept;
   // The next samples of the stream's audio (mono, sample_rate).
   void push_audio(std::span<const float> samples) noexcept;
   // `samples` of audio are missing (device xrun, lost packets): media time advances, the gap is

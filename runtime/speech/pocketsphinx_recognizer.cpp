@@ -99,21 +99,27 @@ struct PhoneRecognizer::Impl {
     fed16 += samples16k.size();
   }
 
+  // Our phoneme for a segment's label: fillers (+NSN+ ...) and unknown labels are pauses.
+  static Phoneme phoneme_of(const Segment& seg, bool* filler, bool* unknown) {
+    if (!seg.label.empty() && seg.label.front() == '+') {
+      *filler = true;
+      return Phoneme::Silence;
+    }
+    if (auto sp = from_arpabet(seg.label); sp && sp->count == 1) return sp->items[0].phoneme;
+    *unknown = true;
+    return Phoneme::Silence;
+  }
+
   void emit(const Segment& seg, double end) {
     const double start = last_end;
     if (seg.sf < committed_frame) ++counters.clipped_segments;
     if (!(end > start + 1e-9)) return;  // nothing left of it after clipping
     PhonemeEvent e;
     e.stress_known = false;  // allphone knows no lexical stress
-    if (!seg.label.empty() && seg.label.front() == '+') {
-      ++counters.filler_segments;
-      e.phoneme = Phoneme::Silence;
-    } else if (auto sp = from_arpabet(seg.label); sp && sp->count == 1) {
-      e.phoneme = sp->items[0].phoneme;
-    } else {
-      ++counters.unknown_segments;
-      e.phoneme = Phoneme::Silence;
-    }
+    bool filler = false, unknown = false;
+    e.phoneme = phoneme_of(seg, &filler, &unknown);
+    counters.filler_segments += filler;
+    counters.unknown_segments += unknown;
     e.start = MediaTime{start};
     e.end = MediaTime{end};
     queue.push_back(TimedPhonemeEvent{e, MediaTime{input_seconds()}});
@@ -151,6 +157,30 @@ struct PhoneRecognizer::Impl {
       const bool last = final && i + 1 == segments.size();
       emit(seg, last ? std::max(final_end, last_end) : std::min(boundary_time(end_frame), final_end));
       committed_frame = end_frame;
+    }
+  }
+
+  // The unstable tail of the current path, after the last final event, as one tentative set;
+  // the last segment is open: it ends at the audio decoded so far.
+  void queue_tentative() {
+    const double now = static_cast<double>(fed16) / PocketsphinxDecoder::kSampleRate;
+    double start = last_end;
+    bool first = true;
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+      const Segment& seg = segments[i];
+      if (seg.ef + 1 <= committed_frame) continue;
+      const bool open = i + 1 == segments.size();
+      const double end = open ? now : std::min(boundary_time(seg.ef + 1), now);
+      if (!(end > start + 1e-9)) continue;
+      PhonemeEvent e;
+      e.stress_known = false;
+      bool filler = false, unknown = false;
+      e.phoneme = phoneme_of(seg, &filler, &unknown);
+      e.start = MediaTime{start};
+      e.end = MediaTime{end};
+      queue.push_back(TimedPhonemeEvent{e, MediaTime{input_seconds()}, true, first});
+      first = false;
+      start = end;
     }
   }
 
@@ -212,6 +242,7 @@ void PhoneRecognizer::process(std::span<const float> audio) {
   m.feed(m.resampled);
   m.harvest(false, m.input_seconds());
   m.maybe_restart();
+  if (m.config.tentative) m.queue_tentative();
 }
 
 void PhoneRecognizer::finish() {
@@ -255,6 +286,7 @@ AlignedSpeech recognize_clip(const AudioClip& clip, RecognizerConfig config, std
   speech.notation = "arpabet";
   speech.duration = MediaTime{clip.duration_seconds()};
   for (const TimedPhonemeEvent& t : events) {
+    if (t.tentative) continue;
     if (!speech.phonemes.empty() && t.event.phoneme == Phoneme::Silence &&
         speech.phonemes.back().phoneme == Phoneme::Silence) {
       speech.phonemes.back().end = t.event.end;

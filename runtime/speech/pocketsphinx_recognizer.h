@@ -39,11 +39,22 @@
 
 namespace jali::speech {
 
+// The look-ahead `jali stream` and `jali live` default to with recognized phonemes and their
+// tentative sets: on held-out speech (71 files, Rhubarb mouth classes at phone midpoints) the
+// mouth is right 45 % of the time at 60 ms, 50.5 % at 90 and 120 ms, 49 % at 160 ms and 48 % at
+// 275 ms; 90 ms is the shortest at the best (docs/recognition.md).
+inline constexpr double kRecognizedLookAheadMs = 90.0;
+
 struct RecognizerConfig {
   PocketsphinxModel model;
   int sample_rate = 16000;            // Hz of the audio given to process(); resampled to 16 kHz
   double stability_seconds = 0.04;    // how long a segment must stay unchanged before it is final
   double max_utterance_seconds = 20;  // restart the search in a pause after this long
+  // After each block's final events, also queue the path's unstable tail as a tentative set
+  // (TimedPhonemeEvent::tentative): what is heard but not stable yet, the last one still open
+  // (it ends at the audio decoded so far). Lets a streamed face show a phoneme as soon as it is
+  // heard instead of ~stability + one phone later.
+  bool tentative = false;
 };
 
 struct TimedPhonemeEvent {
@@ -51,6 +62,10 @@ struct TimedPhonemeEvent {
   // Media time of the input fed when the event became available (the end of the block whose
   // processing emitted it). lag = available - event.end.
   MediaTime available;
+  // A tentative event (RecognizerConfig::tentative): replaced by the next set; `first` starts a
+  // set. Final events have both false.
+  bool tentative = false;
+  bool first = false;
 };
 
 struct RecognizerCounters {
@@ -94,7 +109,8 @@ class PhoneRecognizer {
 // A whole clip through the incremental path, in blocks of `block_samples` of the clip's rate
 // (as a device would deliver them; 0 = one block). The events become an AlignedSpeech
 // (notation "pocketsphinx", no words, consecutive pauses merged, duration = the clip's).
-// If `timed` is given, the events with their availability times are appended to it.
+// If `timed` is given, the events with their availability times are appended to it (with the
+// tentative sets when config.tentative is on; the AlignedSpeech holds the final events only).
 AlignedSpeech recognize_clip(const AudioClip& clip, RecognizerConfig config,
                              std::size_t block_samples,
                              std::vector<TimedPhonemeEvent>* timed = nullptr);
