@@ -111,3 +111,74 @@ TEST_CASE("preview: after the event ring has wrapped many times it still shows w
   }
   CHECK(provisional > 20);
 }
+
+TEST_CASE("preview: tentative phonemes show in provisional frames only, and the next set replaces them") {
+  Seq s;
+  s.pause(0.3).word("m:0.08 1AA:0.25 p:0.08").pause(0.4);
+  const auto& table = VisemeTable::defaults();
+  StreamingCoarticulator c(ModelParams{}, table, 256, 256, /*preview=*/true);
+  c.push(s.events[0]);  // only the pause is final
+  const MediaTime in_m{0.3 + 0.04};
+  Frame before, with_m, replaced, cleared;
+  CHECK_FALSE(c.sample(in_m, 0.333f, 0.5f, before));
+  CHECK(weight(before, Viseme::MBP) == 0.0f);
+
+  // Heard: m, then the open vowel (ends at the audio decoded so far).
+  PhonemeEvent m = s.events[1], open = s.events[2];
+  open.end = MediaTime{open.start.seconds + 0.05};
+  c.clear_tentative();
+  c.add_tentative(m);
+  c.add_tentative(open);
+  CHECK(c.tentative_count() == 2);
+  CHECK_FALSE(c.sample(in_m, 0.333f, 0.5f, with_m));
+  INFO("MBP with the tentative m: " << weight(with_m, Viseme::MBP));
+  CHECK(weight(with_m, Viseme::MBP) > 0.5f);
+
+  // A new set that heard AA where m was: the m is gone from the preview.
+  PhonemeEvent aa = s.events[2];
+  aa.start = m.start;
+  aa.end = open.end;
+  c.clear_tentative();
+  c.add_tentative(aa);
+  CHECK_FALSE(c.sample(in_m + 0.001, 0.333f, 0.5f, replaced));
+  CHECK(weight(replaced, Viseme::MBP) < 0.1f);
+  CHECK(weight(replaced, Viseme::Ah) + weight(replaced, Viseme::Aa) > 0.3f);
+
+  // Final events that cover the tentative ones: the frames are those of the final input alone.
+  StreamingCoarticulator reference(ModelParams{}, table, 256, 256, /*preview=*/true);
+  reference.push(s.events[0]);
+  for (std::size_t i = 1; i < s.events.size(); ++i) {
+    c.push(s.events[i]);
+    reference.push(s.events[i]);
+  }
+  c.finish();
+  reference.finish();
+  for (double t = 0.35; t < s.events.back().end.seconds; t += 1.0 / 60.0) {
+    Frame a, b;
+    CHECK(c.sample(MediaTime{t}, 0.333f, 0.5f, a));
+    CHECK(reference.sample(MediaTime{t}, 0.333f, 0.5f, b));
+    for (int v = 0; v < kVisemeCount; ++v)
+      CHECK(a.visemes[static_cast<std::size_t>(v)] == b.visemes[static_cast<std::size_t>(v)]);
+  }
+}
+
+TEST_CASE("preview: tentative phonemes are ignored without a preview and bounded in number") {
+  const auto& table = VisemeTable::defaults();
+  StreamingCoarticulator plain(ModelParams{}, table, 256, 256, /*preview=*/false);
+  PhonemeEvent e;
+  e.phoneme = Phoneme::m;
+  e.start = MediaTime{0.0};
+  e.end = MediaTime{0.1};
+  plain.add_tentative(e);
+  CHECK(plain.tentative_count() == 0);
+  StreamingCoarticulator preview(ModelParams{}, table, 256, 256, /*preview=*/true);
+  for (std::size_t i = 0; i < StreamingCoarticulator::kMaxTentative + 5; ++i) {
+    e.start = MediaTime{0.1 * static_cast<double>(i)};
+    e.end = MediaTime{0.1 * static_cast<double>(i + 1)};
+    preview.add_tentative(e);
+  }
+  CHECK(preview.tentative_count() == StreamingCoarticulator::kMaxTentative);
+  Frame f;
+  CHECK_FALSE(preview.sample(MediaTime{0.05}, 0.333f, 0.5f, f));
+  CHECK(weight(f, Viseme::MBP) > 0.5f);
+}
