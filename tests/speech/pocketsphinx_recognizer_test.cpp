@@ -128,3 +128,50 @@ TEST_CASE("recognizer: pocketsphinx prints nothing to stderr", "[speech][recogni
   CHECK(err.empty());
   CHECK_FALSE(result.phonemes.empty());
 }
+
+TEST_CASE("recognizer: tentative sets add the unstable tail and leave the final events unchanged",
+          "[speech][recognizer]") {
+  const AudioClip clip = read_audio_file(jali::test::corpus_dir() + "/espeak_bilabial.wav");
+  const std::size_t block = static_cast<std::size_t>(clip.sample_rate / 100);
+  RecognizerConfig plain;
+  RecognizerConfig tentative;
+  tentative.tentative = true;
+  std::vector<TimedPhonemeEvent> a, b;
+  const AlignedSpeech without = recognize_clip(clip, plain, block, &a);
+  const AlignedSpeech with = recognize_clip(clip, tentative, block, &b);
+  // The final events are the same, in the same order, with the same availability.
+  std::vector<TimedPhonemeEvent> finals;
+  for (const auto& t : b)
+    if (!t.tentative) finals.push_back(t);
+  REQUIRE(finals.size() == a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    CHECK(finals[i].event.phoneme == a[i].event.phoneme);
+    CHECK(finals[i].event.start == a[i].event.start);
+    CHECK(finals[i].event.end == a[i].event.end);
+    CHECK(finals[i].available == a[i].available);
+  }
+  REQUIRE(with.phonemes.size() == without.phonemes.size());
+  // Each set: contiguous, starting where the final events so far end, never beyond the audio
+  // heard when it was made; and sets come often (about one per block of speech).
+  std::size_t sets = 0, tentative_spoken = 0;
+  double final_end = 0.0, set_end = 0.0;
+  for (const auto& t : b) {
+    if (!t.tentative) {
+      final_end = t.event.end.seconds;
+      continue;
+    }
+    if (t.first) {
+      ++sets;
+      CHECK(t.event.start.seconds == Approx(final_end).margin(1e-9));
+    } else {
+      CHECK(t.event.start.seconds == Approx(set_end).margin(1e-9));
+    }
+    CHECK(t.event.end > t.event.start);
+    CHECK(t.event.end.seconds <= t.available.seconds + 1e-9);
+    set_end = t.event.end.seconds;
+    tentative_spoken += t.event.phoneme != Phoneme::Silence ? 1 : 0;
+  }
+  INFO("tentative sets " << sets << ", spoken tentative events " << tentative_spoken);
+  CHECK(sets > clip.duration_seconds() * 30);
+  CHECK(tentative_spoken > 100);
+}
