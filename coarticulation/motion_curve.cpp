@@ -4,14 +4,9 @@
 #include <cmath>
 #include <limits>
 
+#include "coarticulation/smoothstep.h"
+
 namespace jali {
-
-namespace {
-
-double smoothstep(double s) noexcept { return s * s * (3.0 - 2.0 * s); }
-double smoothstep_slope(double s) noexcept { return 6.0 * s * (1.0 - s); }
-
-}  // namespace
 
 double Pulse::strength(double t) const noexcept {
   if (t <= t0 || t >= t3) return 0.0;

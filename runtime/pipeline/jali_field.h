@@ -4,41 +4,30 @@
 // smoothstep ramp from whatever the curve shows at t to v, lasting `ramp` seconds; a key that
 // comes before the ramp is over starts the next ramp from the value reached. The curve is causal
 // (its value at t depends only on keys at or before t), so a stream can evaluate it as keys arrive.
-#include <limits>
 #include <span>
 #include <vector>
 
+#include "coarticulation/smoothstep.h"
 #include "runtime/pipeline/keyed_channel.h"
 
 namespace jali {
 
 class FieldRamp {
  public:
-  FieldRamp(float initial, double ramp) : from_(initial), to_(initial), ramp_(ramp) {}
+  FieldRamp(float initial, double ramp) : to_(initial), ramp_(ramp, initial) {}
 
   // Keys in nondecreasing time.
   void key(double t, float v) noexcept {
-    from_ = value(t);
+    ramp_.start(t, value(t));
     to_ = v;
-    t0_ = t;
   }
-  float value(double t) const noexcept {
-    if (t >= t0_ + ramp_) return to_;
-    if (t <= t0_) return from_;
-    const double u = (t - t0_) / ramp_;
-    return static_cast<float>(from_ + (to_ - from_) * (u * u * (3.0 - 2.0 * u)));
-  }
+  float value(double t) const noexcept { return ramp_.value(t, to_); }
   // d value / d t just before t (the tangent a key placed at t arrives with).
-  double slope(double t) const noexcept {
-    if (t <= t0_ || t >= t0_ + ramp_) return 0.0;
-    const double u = (t - t0_) / ramp_;
-    return (to_ - from_) * 6.0 * u * (1.0 - u) / ramp_;
-  }
+  double slope(double t) const noexcept { return ramp_.slope(t, to_); }
 
  private:
-  double t0_ = -std::numeric_limits<double>::infinity();
-  float from_, to_;
-  double ramp_;
+  float to_;
+  SmoothstepRamp ramp_;
 };
 
 struct FieldKey {

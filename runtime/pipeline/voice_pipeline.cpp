@@ -9,6 +9,7 @@
 
 #include "analysis/feature_extractor.h"
 #include "coarticulation/coarticulator.h"
+#include "coarticulation/smoothstep.h"
 #include "coarticulation/vocabulary/phoneme_classes.h"
 #include "runtime/pipeline/analysis_tables.h"
 #include "runtime/pipeline/jali_field.h"
@@ -40,25 +41,16 @@ struct PhonemeSpan {
 // release), so the field never jumps; before any change the goal applies as it is.
 class OverrideBlend {
  public:
-  OverrideBlend(std::optional<float> initial, double ramp) : target_(initial), ramp_(ramp) {}
+  OverrideBlend(std::optional<float> initial, double ramp) : target_(initial), ramp_(ramp, 0.0f) {}
   void set(std::optional<float> target, double t0, float shown) noexcept {
     target_ = target;
-    t0_ = t0;
-    from_ = shown;
+    ramp_.start(t0, shown);
   }
-  float value(double t, float source) const noexcept {
-    const float goal = target_.value_or(source);
-    if (t >= t0_ + ramp_) return goal;
-    if (t <= t0_) return from_;
-    const double u = (t - t0_) / ramp_;
-    return static_cast<float>(from_ + (goal - from_) * (u * u * (3.0 - 2.0 * u)));
-  }
+  float value(double t, float source) const noexcept { return ramp_.value(t, target_.value_or(source)); }
 
  private:
   std::optional<float> target_;
-  double t0_ = -std::numeric_limits<double>::infinity();
-  float from_ = 0.0f;
-  double ramp_;
+  SmoothstepRamp ramp_;
 };
 
 bool valid_field_value(std::optional<float> v) {
