@@ -2,24 +2,11 @@
 
 #include <netinet/in.h>
 
-#include <chrono>
-
 #include "net/datagram_batch.h"
 #include "net/spsc_queue.h"
+#include "runtime/rt/wall_clock.h"
 
 namespace jali::net {
-
-std::int64_t steady_now_ns() noexcept {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
-std::int64_t unix_now_ns() noexcept {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 namespace {
 struct Item {
@@ -76,7 +63,7 @@ Publisher::Publisher(PublisherConfig config) : impl_(std::make_unique<Impl>(conf
   }
   // One offset for the publisher's lifetime, so time tags never jump when the wall clock is
   // adjusted mid-stream (they stay evenly spaced like the frames).
-  steady_to_unix_ns_ = unix_now_ns() - steady_now_ns();
+  steady_to_unix_ns_ = rt::unix_now_ns() - rt::steady_now_ns();
   thread_ = std::thread([this] { run(); });
 }
 
@@ -119,7 +106,7 @@ void Publisher::run() noexcept {
         break;
       }
       std::int64_t present = item.present_steady_ns != 0 ? item.present_steady_ns : item.frame.emit_ns;
-      if (present == 0) present = steady_now_ns();
+      if (present == 0) present = rt::steady_now_ns();
       const TimeTag tag = TimeTag::from_unix_ns(to_unix_ns(present));
       for (auto& d : m.destinations) {
         sender.dest = &d;

@@ -75,9 +75,4 @@ class Publisher {
   std::thread thread_;
 };
 
-// steady_clock now, in nanoseconds (the engine's clock for Frame::emit_ns etc.).
-std::int64_t steady_now_ns() noexcept;
-// system_clock now, nanoseconds since the Unix epoch.
-std::int64_t unix_now_ns() noexcept;
-
 }  // namespace jali::net

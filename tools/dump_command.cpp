@@ -4,7 +4,6 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <optional>
 #include <stdexcept>
@@ -15,6 +14,7 @@
 #include "net/publisher.h"
 #include "net/stream_monitor.h"
 #include "net/udp_socket.h"
+#include "runtime/rt/wall_clock.h"
 #include "tools/command.h"
 
 namespace {
@@ -83,19 +83,19 @@ std::uint64_t receive(const DumpOptions& o, jali::net::UdpSocket& socket, const 
                       jali::net::StreamMonitor& monitor) {
   std::vector<std::byte> buffer(o.max_packet + 1);
   std::uint64_t oversized = 0;
-  const auto start = std::chrono::steady_clock::now();
+  const std::int64_t start = jali::rt::steady_now_ns();
   for (;;) {
     if (o.count > 0 && monitor.frames() >= static_cast<std::uint64_t>(o.count)) break;
     int timeout = 100;
     if (o.seconds > 0) {
-      const double left = o.seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double left = o.seconds - static_cast<double>(jali::rt::steady_now_ns() - start) * 1e-9;
       if (left <= 0) break;
       timeout = std::min(100, static_cast<int>(left * 1000) + 1);
     }
     const long n = socket.receive(buffer, timeout);
     if (n == 0) continue;
     if (n == -1) throw std::runtime_error("receive failed on " + where);
-    const std::int64_t arrival = jali::net::unix_now_ns();
+    const std::int64_t arrival = jali::rt::unix_now_ns();
     if (n == -2) {
       monitor.on_datagram({}, arrival);
       continue;

@@ -6,15 +6,14 @@
 #include <utility>
 
 #include "runtime/audio/audio_playback_resampler.h"
+#include "runtime/rt/wall_clock.h"
 
 namespace jali::cli {
 
 namespace {
 
-std::int64_t now_ns() { return net::steady_now_ns(); }
-
 void sleep_until_ns(std::int64_t t) {
-  const std::int64_t d = t - now_ns();
+  const std::int64_t d = t - rt::steady_now_ns();
   if (d > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<std::int64_t>(d, 5'000'000)));
 }
 
@@ -60,13 +59,13 @@ void UtterancePresenter::present(std::span<const float> samples, int sample_rate
     device_audio = resample_clip(samples, sample_rate, playback_->sample_rate());
     queue_start = playback_->queued();
   }
-  const std::int64_t steady_start = now_ns() + 50'000'000;  // --no-play: a little ahead, as a device would be
+  const std::int64_t steady_start = rt::steady_now_ns() + 50'000'000;  // --no-play: a little ahead, as a device would be
   const auto lead = static_cast<std::int64_t>(latency_ms_ * 1e6);
   for (std::size_t k = 0; k < frames.size() && !interrupted_();) {
     queue_audio(device_audio, queued);
     const double t = frames[k].t.seconds;
     const std::optional<std::int64_t> due = due_ns(t, queue_start, steady_start);
-    if (!due || now_ns() < *due - lead) {
+    if (!due || rt::steady_now_ns() < *due - lead) {
       if (due)
         sleep_until_ns(*due - lead);
       else
@@ -76,7 +75,7 @@ void UtterancePresenter::present(std::span<const float> samples, int sample_rate
     Frame f = frames[k];
     f.index += first_index;
     f.t = MediaTime{start_seconds + t};
-    f.emit_ns = now_ns();
+    f.emit_ns = rt::steady_now_ns();
     if (publisher_) publish(f, *due, lead);
     emitted.push_back(f);
     ++k;

@@ -15,6 +15,7 @@
 #include "runtime/audio/device_error.h"
 #include "runtime/audio/library_logs.h"
 #include "runtime/rt/spsc_audio_ring.h"
+#include "runtime/rt/wall_clock.h"
 
 namespace jali {
 
@@ -22,12 +23,6 @@ using audio::DeviceError;
 using audio::DeviceInfo;
 
 namespace {
-
-std::int64_t steady_ns() noexcept {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 std::string lower(std::string s) {
   for (char& c : s)
@@ -85,7 +80,7 @@ struct AudioPlayback::Core {
 
   // Audio thread. `out` interleaved, `channels` per frame.
   void render(float* out, std::size_t frames) noexcept {
-    const std::int64_t now = steady_ns();
+    const std::int64_t now = rt::steady_now_ns();
     const std::uint64_t n = out_pos.load(std::memory_order_relaxed);
     const std::int64_t estimate =
         now + latency_ns - static_cast<std::int64_t>(static_cast<double>(n) * 1e9 / rate);
@@ -271,8 +266,8 @@ void AudioPlayback::start() {
   }
   backend_->running = true;
   // Wait (bounded) until the clock is usable, so the first utterance is not late.
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-  while (core_->callbacks.load(std::memory_order_relaxed) <= Core::kWarmup && std::chrono::steady_clock::now() < until)
+  const std::int64_t until = rt::steady_now_ns() + 2'000'000'000;
+  while (core_->callbacks.load(std::memory_order_relaxed) <= Core::kWarmup && rt::steady_now_ns() < until)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
 }
 
@@ -293,7 +288,7 @@ std::size_t AudioPlayback::try_queue(std::span<const float> samples) noexcept {
   std::size_t taken = 0;
   while (taken < samples.size()) {
     const std::size_t n = std::min(kQueueBlock, samples.size() - taken);
-    if (!core_->ring.try_push(samples.subspan(taken, n), queued_, steady_ns())) {
+    if (!core_->ring.try_push(samples.subspan(taken, n), queued_, rt::steady_now_ns())) {
       ++refused_;
       break;
     }

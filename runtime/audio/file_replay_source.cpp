@@ -53,18 +53,16 @@ SourceStats FileReplaySource::stats() const noexcept {
 }
 
 void FileReplaySource::run() noexcept {
-  using clock = std::chrono::steady_clock;
   const std::span<const float> all(clip_->samples);
   const std::size_t block = config_.block_frames;
   const double rate = clip_->sample_rate;
-  const clock::time_point start = clock::now();
+  const std::int64_t start = rt::steady_now_ns();
   for (std::size_t first = 0; first < all.size(); first += block) {
     if (stop_requested_.load(std::memory_order_relaxed)) break;
     const std::size_t n = std::min(block, all.size() - first);
     if (config_.pacing == Pacing::RealTime) {
-      const auto due = start + std::chrono::duration_cast<clock::duration>(
-                                   std::chrono::duration<double>((first + n) / rate));
-      std::this_thread::sleep_until(due);
+      const std::int64_t due = start + static_cast<std::int64_t>(static_cast<double>(first + n) / rate * 1e9);
+      std::this_thread::sleep_until(std::chrono::steady_clock::time_point(std::chrono::nanoseconds(due)));
     } else if (config_.has_room) {
       while (!config_.has_room(n)) {
         if (stop_requested_.load(std::memory_order_relaxed)) break;

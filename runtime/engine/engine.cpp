@@ -7,6 +7,7 @@
 #include "runtime/engine/worker.h"
 #include "runtime/rt/cpu_affinity.h"
 #include "runtime/rt/thread_priority.h"
+#include "runtime/rt/wall_clock.h"
 #include "runtime/sinks/sink_runner.h"
 
 namespace jali::engine {
@@ -131,14 +132,14 @@ double Engine::horizon(StreamId id) const {
 }
 
 bool Engine::wait_finished(std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const std::int64_t deadline =
+      rt::steady_now_ns() + std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
   for (;;) {
     const bool all = std::all_of(streams_.begin(), streams_.end(), [](const auto& s) {
       return s->counters.finished.load(std::memory_order_acquire);
     });
     if (all) return true;
-    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(
-        deadline - std::chrono::steady_clock::now());
+    const std::chrono::microseconds left((deadline - rt::steady_now_ns()) / 1000);
     if (left.count() <= 0) return false;
     impl_->finished_signal.wait_for(left);
   }

@@ -1,7 +1,5 @@
 #include "runtime/engine/worker.h"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <chrono>
@@ -12,6 +10,7 @@
 #include "runtime/pipeline/phonemes_ahead.h"
 #include "runtime/rt/cpu_affinity.h"
 #include "runtime/rt/realtime_scope.h"
+#include "runtime/rt/thread_cpu_clock.h"
 #include "runtime/rt/thread_name.h"
 #include "runtime/rt/thread_priority.h"
 #include "runtime/rt/wall_clock.h"
@@ -20,13 +19,6 @@ namespace jali::engine {
 
 namespace {
 constexpr std::size_t kFrameScratch = 64;
-
-// The calling thread's CPU time. A system call (no vDSO for it), made only when passes are traced.
-std::int64_t thread_cpu_ns() noexcept {
-  timespec t{};
-  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t) != 0) return 0;
-  return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
-}
 
 // A quarter of the smallest sink queue (1024 frames, Engine::start).
 constexpr std::size_t kAnnounceEvery = 256;
@@ -125,7 +117,7 @@ void Worker::run() noexcept {
     {
       rt::RealtimeScope scope;
       const std::int64_t begin = rt::steady_now_ns();
-      const std::int64_t cpu_begin = passes_.enabled() ? thread_cpu_ns() : 0;
+      const std::int64_t cpu_begin = passes_.enabled() ? rt::thread_cpu_ns() : 0;
       const std::uint64_t services_before = load_.services, helped_before = load_.helped_services;
       retry = false;
       inbox_.take([this, &retry](std::uint32_t slot) {
@@ -143,14 +135,14 @@ void Worker::run() noexcept {
       load_.busy_ns += end - begin;
       ++load_.passes;
       if (passes_.enabled())
-        passes_.push({begin, end, thread_cpu_ns() - cpu_begin, static_cast<std::uint32_t>(load_.services - services_before),
+        passes_.push({begin, end, rt::thread_cpu_ns() - cpu_begin, static_cast<std::uint32_t>(load_.services - services_before),
                       static_cast<std::uint32_t>(load_.helped_services - helped_before)});
     }
     if (stopping) {
       // Whatever input is still open ends now, with what it has.
       for (EngineStream* s : streams_) finish_at_stop(*s);
       announce_frames();
-      load_.cpu_ns = thread_cpu_ns();
+      load_.cpu_ns = rt::thread_cpu_ns();
       return;
     }
   }

@@ -9,6 +9,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "runtime/rt/thread_cpu_clock.h"
 #include "runtime/rt/thread_name.h"
 #include "runtime/rt/thread_priority.h"
 #include "runtime/rt/wall_clock.h"
@@ -56,16 +57,6 @@ void PlatformStallProbe::start() {
   if (config_.realtime_priority > 0)
     scheduling_ = scheduling_text(config_.realtime_priority, refused);
 }
-
-namespace {
-
-std::int64_t thread_cpu_ns() noexcept {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
-}
-
-}  // namespace
 
 std::optional<PlatformStall> stall_of(const WakeupReading& w, std::int64_t threshold_ns, int cpu) noexcept {
   if (w.woke_ns - w.expected_ns > threshold_ns) return PlatformStall{cpu, w.expected_ns, w.woke_ns};

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <string>
 
+#include "runtime/rt/wall_clock.h"
+
 namespace jali::sinks {
 
 TerminalMeterSink::TerminalMeterSink(std::FILE* out, TerminalMeterOptions options)
@@ -28,10 +30,9 @@ void TerminalMeterSink::write(std::span<const Frame> frames) {
     for (std::size_t v = 0; v < peak_.size(); ++v) peak_[v] = std::max(peak_[v], f.visemes[v]);
 
     if (terminal_) {
-      const auto now = std::chrono::steady_clock::now();
-      if (now < next_draw_) continue;
-      next_draw_ = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                             std::chrono::duration<double>(1.0 / std::max(options_.refresh_hz, 0.1)));
+      const std::int64_t now = rt::steady_now_ns();
+      if (now < next_draw_ns_) continue;
+      next_draw_ns_ = now + static_cast<std::int64_t>(1e9 / std::max(options_.refresh_hz, 0.1));
       draw(f);
     } else if (f.t.seconds + 1e-9 >= next_line_t_) {
       next_line_t_ = (std::floor(f.t.seconds / options_.line_period_seconds + 1e-9) + 1.0) *

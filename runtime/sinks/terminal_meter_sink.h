@@ -10,7 +10,6 @@
 //
 // Threads: a FrameSink, so it runs on its own sink thread and may block on the terminal without
 // delaying any frame of the engine.
-#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <optional>
@@ -50,7 +49,7 @@ class TerminalMeterSink final : public FrameSink {
   std::uint64_t draws_ = 0;
   bool drawn_lines_ = false;  // terminal mode: two meter lines are on screen
   double next_line_t_ = 0.0;  // plain mode: media time of the next line
-  std::chrono::steady_clock::time_point next_draw_{};
+  std::int64_t next_draw_ns_ = 0;  // rt::steady_now_ns
   float peak_ja_ = 0.0f, peak_li_ = 0.0f;
   VisemeWeights peak_{};
 };

@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <string>
 
 #include "architecture/include_rules.h"
 #include "support/scratch_dir.h"
@@ -34,12 +36,14 @@ TEST_CASE("the architecture's arrows close no loop between folders", "[architect
   const auto loops = arrow_loops(rules);
   for (const auto& l : loops) UNSCOPED_INFO(l);
   CHECK(loops.empty());
-  // The pure layers and net stay below the runtime.
-  for (const char* pure : {"analysis", "coarticulation", "coarticulation/vocabulary", "net"})
+  // The pure layers stay below the runtime; net too, but for the real-time primitives it shares
+  // with it (runtime/rt: the SPSC ring, the clocks), which themselves include only the vocabulary.
+  for (const std::string pure : {"analysis", "coarticulation", "coarticulation/vocabulary", "net"})
     for (const auto& to : rules.may_include.at(pure)) {
-      CHECK(to.rfind("runtime", 0) != 0);
+      CHECK((to.rfind("runtime", 0) != 0 || (pure == "net" && to == "runtime/rt")));
       CHECK(to.rfind("tools", 0) != 0);
     }
+  CHECK(rules.may_include.at("runtime/rt") == std::set<std::string>{"coarticulation/vocabulary"});
 }
 
 TEST_CASE("a forbidden include or a loop in the table is reported", "[architecture]") {

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "net/publisher.h"
+#include "runtime/rt/wall_clock.h"
 #include "net_test_support.h"
 
 using namespace jali;
@@ -29,7 +30,7 @@ PublisherStats publish(std::uint16_t port, const std::string& profile, int frame
     const auto at = start + k * period;
     std::this_thread::sleep_until(at);
     Frame f = test::make_frame(static_cast<std::uint64_t>(k), 0, fps);
-    f.emit_ns = steady_now_ns();
+    f.emit_ns = rt::steady_now_ns();
     pub.submit(f, std::chrono::duration_cast<std::chrono::nanoseconds>(at.time_since_epoch()).count());
   }
   pub.stop();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "net/publisher.h"
+#include "runtime/rt/wall_clock.h"
 #include "net/retarget_map.h"
 #include "net_test_support.h"
 
@@ -72,7 +73,7 @@ std::vector<DumpLine> capture(const std::string& profile, int frames, std::int64
   d.encoder.announce_every = 1000;
   cfg.destinations.push_back(std::move(d));
   Publisher pub(cfg);
-  first_present_ns = steady_now_ns() + 50'000'000;
+  first_present_ns = rt::steady_now_ns() + 50'000'000;
   for (int k = 0; k < frames; ++k) {
     REQUIRE(pub.submit(test::make_frame(static_cast<std::uint64_t>(k)), first_present_ns + k * spacing_ns));
     std::this_thread::sleep_for(1ms);  // a gentle rate: oscdump's socket buffer never overflows

@@ -4,6 +4,7 @@
 
 #include "net/destinations.h"
 #include "net/publisher.h"
+#include "runtime/rt/wall_clock.h"
 #include "net/stream_monitor.h"
 #include "net_test_support.h"
 #include "coarticulation/vocabulary/input_error.h"
@@ -23,7 +24,7 @@ StreamReport receive(UdpSocket& s, std::uint64_t frames, std::vector<MonitoredFr
   const auto end = std::chrono::steady_clock::now() + 5s;
   while (mon.frames() < frames && std::chrono::steady_clock::now() < end) {
     const long n = s.receive(buf, 50);
-    if (n > 0) mon.on_datagram(std::span<const std::byte>(buf.data(), static_cast<std::size_t>(n)), unix_now_ns());
+    if (n > 0) mon.on_datagram(std::span<const std::byte>(buf.data(), static_cast<std::size_t>(n)), rt::unix_now_ns());
   }
   mon.finish();
   return mon.report();

@@ -18,6 +18,7 @@
 
 #include "net/osc_reader.h"
 #include "net/publisher.h"
+#include "runtime/rt/wall_clock.h"
 #include "net/udp_socket.h"
 
 namespace jali::test {
@@ -109,7 +110,7 @@ class OscReceiver {
     while (!stop_.load()) {
       const long n = socket_.receive(buf, 50);
       if (n <= 0) continue;
-      const std::int64_t arrival = net::unix_now_ns();
+      const std::int64_t arrival = rt::unix_now_ns();
       std::vector<ReceivedMessage> got;
       Collector c;
       c.out = &got;

@@ -248,7 +248,6 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   const rt::CpuLatencyRequest cpu_latency(s.realtime ? s.cpu_latency_us : -1);
   const std::int64_t halts0 = s.realtime ? rt::idle_halts_so_far() : -1;
   const double cpu0 = cpu_seconds_now();
-  const auto t0 = std::chrono::steady_clock::now();
   const std::int64_t origin_ns = rt::steady_now_ns();
   if (s.realtime) probe.start();
   engine.start();
@@ -266,7 +265,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
   // Real time: the audio's length plus slack; --max: generous, a stuck run still ends.
   const auto budget = std::chrono::milliseconds(static_cast<long>(1000.0 * (s.realtime ? s.seconds + 30.0 : 600.0 + s.seconds * s.streams)));
   const bool finished = engine.wait_finished(budget);
-  const auto t1 = std::chrono::steady_clock::now();
+  const std::int64_t end_ns = rt::steady_now_ns();
   if (halts0 >= 0) {
     const std::int64_t halts1 = rt::idle_halts_so_far();
     if (halts1 >= halts0) r.idle_halts = halts1 - halts0;
@@ -291,7 +290,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrH
     r.helped_services += w.helped_services;
     r.deferred_services += w.deferred_services;
   }
-  r.wall_seconds = std::chrono::duration<double>(t1 - t0).count();
+  r.wall_seconds = static_cast<double>(end_ns - origin_ns) * 1e-9;
   r.cpu_seconds = cpu_seconds_now() - cpu0;
   if (!finished) std::fprintf(stderr, "jali bench: warning: the run did not finish in time; figures cover what ran\n");
   // Before the trace is copied and formatted: a traced run's peak is the run's, logs included.
