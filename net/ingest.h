@@ -24,7 +24,7 @@
 #include <variant>
 
 #include "coarticulation/vocabulary/phoneme.h"
-#include "net/spsc_queue.h"
+#include "runtime/rt/spsc_ring.h"
 
 namespace jali::net {
 
@@ -81,7 +81,7 @@ class IngestQueue final : public IngestSink {
   void push(const IngestEvent& e) noexcept {
     if (!queue_.try_push(e)) dropped_.fetch_add(1, std::memory_order_relaxed);
   }
-  SpscQueue<IngestEvent> queue_;
+  rt::SpscRing<IngestEvent> queue_;
   std::atomic<std::uint64_t> dropped_{0};
 };
 

@@ -3,7 +3,7 @@
 #include <netinet/in.h>
 
 #include "net/datagram_batch.h"
-#include "net/spsc_queue.h"
+#include "runtime/rt/spsc_ring.h"
 #include "runtime/rt/wall_clock.h"
 
 namespace jali::net {
@@ -42,7 +42,24 @@ struct Publisher::Impl {
 
   explicit Impl(std::size_t capacity) : queue(capacity) {}
 
-  SpscQueue<Item> queue;
+  // Producer: queues an item and wakes the publisher thread if it sleeps (a futex wake only then).
+  bool push(const Item& item) noexcept {
+    if (!queue.try_push(item)) return false;
+    bell.fetch_add(1, std::memory_order_release);
+    bell.notify_one();
+    return true;
+  }
+  // Publisher thread: blocks until an item is available, then pops it.
+  void pop_wait(Item& out) noexcept {
+    for (;;) {
+      const std::uint32_t seen = bell.load(std::memory_order_acquire);
+      if (queue.try_pop(out)) return;
+      bell.wait(seen, std::memory_order_acquire);  // returns at once if a push rang since `seen`
+    }
+  }
+
+  rt::SpscRing<Item> queue;
+  alignas(64) std::atomic<std::uint32_t> bell{0};
   UdpSocket v4, v6;
   DatagramBatch v4_batch{v4}, v6_batch{v6};
   SendCounts send_counts;  // publisher thread; published into the atomics below
@@ -71,7 +88,7 @@ Publisher::~Publisher() { stop(); }
 
 bool Publisher::submit(const Frame& frame, std::int64_t present_steady_ns) noexcept {
   // try_push never allocates or blocks: the queue's slots were allocated at construction.
-  if (!impl_->queue.try_push(Item{frame, present_steady_ns, false})) {
+  if (!impl_->push(Item{frame, present_steady_ns, false})) {
     impl_->frames_dropped.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
@@ -83,7 +100,7 @@ void Publisher::stop() noexcept {
   if (impl_->stopped) return;
   impl_->stopped = true;
   // The producer has stopped, so the publisher thread only drains: room appears shortly.
-  while (!impl_->queue.try_push(Item{Frame{}, 0, true})) std::this_thread::yield();
+  while (!impl_->push(Item{Frame{}, 0, true})) std::this_thread::yield();
   if (thread_.joinable()) thread_.join();
 }
 
@@ -97,7 +114,7 @@ void Publisher::run() noexcept {
   // out as soon as the queue is empty, so no frame waits for a later one.
   constexpr int kFramesPerBatch = 64;
   for (;;) {
-    m.queue.pop_wait(item);
+    m.pop_wait(item);
     int taken = 0;
     bool stop = false;
     for (;;) {

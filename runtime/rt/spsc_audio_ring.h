@@ -1,18 +1,12 @@
 #pragma once
-// Bounded single-producer/single-consumer ring of mono audio blocks (float samples plus, per
-// block, the index of its first sample in the stream and its arrival wall time).
+// Bounded single-producer/single-consumer queue of mono audio blocks (float samples plus, per
+// block, the index of its first sample in the stream and its arrival wall time), built of two
+// rt::SpscRing: one of samples, one of block headers.
 //
-// Threads and index ownership (the design in one paragraph):
-//   * producer = the audio thread (device callback or file replay). It alone writes
-//     `head_` (block headers published) and `write_pos_` (samples written). It reads the
-//     consumer's `tail_` and `read_pos_` (acquire) to know how much room there is.
-//   * consumer = the engine worker that owns the stream. It alone writes `tail_` (headers
-//     released) and `read_pos_` (samples released), and reads `head_` (acquire).
-//   * Publication: the producer copies samples and fills a header, then stores head_+1 with
-//     release; the consumer's acquire load of head_ makes both visible. The consumer's release
-//     of read_pos_/tail_ hands the storage back. Indices are monotonic 64-bit counters (masked
-//     into power-of-two arrays), so full and empty are never ambiguous and never wrap in
-//     practice (2^64 samples at 48 kHz is 12 million years).
+// Threads: producer = the audio thread (device callback or file replay), consumer = the engine
+// worker that owns the stream (or a device callback, for playback). The producer copies a
+// block's samples, then pushes its header; the header ring's release/acquire hand-over makes
+// both visible to the consumer. The consumer releases a header before the samples it covers.
 //
 // Overflow policy: a block that does not fit (samples or headers) is dropped whole by the
 // producer and counted (dropped_blocks, dropped_frames); nothing waits. Because every block
@@ -25,9 +19,9 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
-#include <memory>
-#include <new>
 #include <span>
+
+#include "runtime/rt/spsc_ring.h"
 
 namespace jali::rt {
 
@@ -67,8 +61,8 @@ class SpscAudioRing {
   SpscAudioRing(const SpscAudioRing&) = delete;
   SpscAudioRing& operator=(const SpscAudioRing&) = delete;
 
-  std::size_t capacity_frames() const noexcept { return sample_mask_ + 1; }
-  std::size_t max_blocks() const noexcept { return header_mask_ + 1; }
+  std::size_t capacity_frames() const noexcept { return samples_.capacity(); }
+  std::size_t max_blocks() const noexcept { return headers_.capacity(); }
 
   // Producer thread only. Copies `mono` as one block. Returns false, and counts a drop, when
   // the block does not fit whole (or is larger than the ring). An empty span is a no-op (true).
@@ -90,29 +84,20 @@ class SpscAudioRing {
   struct Header {
     std::uint64_t first_sample;
     std::int64_t arrival_ns;
-    std::uint64_t storage_pos;  // where its samples start, in write_pos_ units
     std::uint32_t frames;
   };
 
-  // Constant after construction.
-  std::unique_ptr<float[]> samples_;
-  std::unique_ptr<Header[]> headers_;
-  std::size_t sample_mask_ = 0;
-  std::size_t header_mask_ = 0;
+  SpscRing<float> samples_;
+  SpscRing<Header> headers_;
 
-  // Producer-owned (written only by the producer).
-  alignas(64) std::atomic<std::uint64_t> head_{0};
-  std::atomic<std::uint64_t> write_pos_{0};
-  std::atomic<std::uint64_t> pushed_blocks_{0};
+  // Producer-owned counters (written only by the producer).
+  alignas(64) std::atomic<std::uint64_t> pushed_blocks_{0};
   std::atomic<std::uint64_t> pushed_frames_{0};
   std::atomic<std::uint64_t> dropped_blocks_{0};
   std::atomic<std::uint64_t> dropped_frames_{0};
 
-  // Consumer-owned (written only by the consumer). `front_offset_` is consumer-private: how
-  // many samples of the oldest block were already popped.
-  alignas(64) std::atomic<std::uint64_t> tail_{0};
-  std::atomic<std::uint64_t> read_pos_{0};
-  std::uint32_t front_offset_ = 0;
+  // Consumer-private: how many samples of the oldest block were already popped.
+  alignas(64) std::uint32_t front_offset_ = 0;
 };
 
 }  // namespace jali::rt

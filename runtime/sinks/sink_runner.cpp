@@ -1,44 +1,21 @@
 #include "runtime/sinks/sink_runner.h"
 
-#include <bit>
-
-#include "runtime/rt/wakeup.h"
-#include "runtime/rt/thread_name.h"
-#include "runtime/rt/thread_priority.h"
-
 #include <algorithm>
+#include <bit>
 #include <exception>
 #include <stdexcept>
 
+#include "runtime/rt/spsc_ring.h"
+#include "runtime/rt/thread_name.h"
+#include "runtime/rt/thread_priority.h"
+#include "runtime/rt/wakeup.h"
+
 namespace jali::sinks {
 
-// Bounded SPSC ring of frames. Producer (a worker) owns tail_, consumer (the sink thread) owns
-// head_; each reads the other's index with acquire and publishes its own with release, so the
-// frame copy is ordered by the index handover. Plain std::atomic so ThreadSanitizer sees the
-// synchronisation (moodycamel's ReaderWriterQueue uses standalone fences, which it cannot).
+// One worker's frames (producer: that worker; consumer: the sink thread).
 struct SinkRunner::Queue {
-  explicit Queue(std::size_t capacity)
-      : slots(std::bit_ceil(capacity)), mask(std::bit_ceil(capacity) - 1) {}
-
-  bool try_enqueue(const Frame& f) noexcept {
-    const std::uint64_t tail = tail_.load(std::memory_order_relaxed);
-    if (tail - head_.load(std::memory_order_acquire) > mask) return false;  // full
-    slots[tail & mask] = f;
-    tail_.store(tail + 1, std::memory_order_release);
-    return true;
-  }
-  bool try_dequeue(Frame& out) noexcept {
-    const std::uint64_t head = head_.load(std::memory_order_relaxed);
-    if (head == tail_.load(std::memory_order_acquire)) return false;  // empty
-    out = slots[head & mask];
-    head_.store(head + 1, std::memory_order_release);
-    return true;
-  }
-
-  std::vector<Frame> slots;
-  std::uint64_t mask;
-  alignas(64) std::atomic<std::uint64_t> tail_{0};
-  alignas(64) std::atomic<std::uint64_t> head_{0};
+  explicit Queue(std::size_t capacity) : ring(std::bit_ceil(capacity)) {}
+  rt::SpscRing<Frame> ring;
 };
 
 struct SinkRunner::Wake {
@@ -78,7 +55,7 @@ void SinkRunner::stop() noexcept {
 
 bool SinkRunner::try_push(int producer, const Frame& frame) noexcept {
   if (failed_.load(std::memory_order_relaxed) ||
-      !queues_[static_cast<std::size_t>(producer)]->try_enqueue(frame)) {
+      !queues_[static_cast<std::size_t>(producer)]->ring.try_push(frame)) {
     dropped_.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
@@ -88,11 +65,11 @@ bool SinkRunner::try_push(int producer, const Frame& frame) noexcept {
 void SinkRunner::notify() noexcept { wake_->bell.ring(); }
 
 std::uint64_t SinkRunner::queued(int producer) const noexcept {
-  return queues_[static_cast<std::size_t>(producer)]->tail_.load(std::memory_order_relaxed);
+  return queues_[static_cast<std::size_t>(producer)]->ring.pushed();
 }
 
 bool SinkRunner::taken(int producer, std::uint64_t count) const noexcept {
-  return queues_[static_cast<std::size_t>(producer)]->head_.load(std::memory_order_acquire) >= count;
+  return queues_[static_cast<std::size_t>(producer)]->ring.popped() >= count;
 }
 
 std::optional<std::string> SinkRunner::error() const {
@@ -103,8 +80,7 @@ std::optional<std::string> SinkRunner::error() const {
 bool SinkRunner::drain_once() noexcept {
   bool any = false;
   for (auto& queue : queues_) {
-    std::size_t n = 0;
-    while (n < batch_.size() && queue->try_dequeue(batch_[n])) ++n;
+    const std::size_t n = queue->ring.pop(batch_);
     if (n == 0) continue;
     any = true;
     if (failed_.load(std::memory_order_relaxed)) {

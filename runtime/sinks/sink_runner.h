@@ -1,12 +1,13 @@
 #pragma once
 // SinkRunner: the thread that drives one FrameSink, and the bounded queues that feed it.
 //
-// Edges: one bounded SPSC frame ring per engine worker (single producer = that worker, single
-// consumer = the sink thread), capacity fixed at construction (rounded up to a power of two). The worker calls
-// try_push() (never allocates, locks or blocks; false = full = the frame is dropped and counted)
-// and then notify() once per batch (a lock-free semaphore post; a system call only when the sink
-// thread sleeps). The sink thread drains every queue, hands the frames to FrameSink::write in
-// batches, and sleeps on the semaphore when all are empty: no polling.
+// Edges: one bounded SPSC frame ring (rt::SpscRing) per engine worker (single producer = that
+// worker, single consumer = the sink thread), capacity fixed at construction (rounded up to a
+// power of two). The worker calls try_push() (never allocates, locks or blocks; false = full =
+// the frame is dropped and counted) and then notify() once per batch (a lock-free semaphore
+// post; a system call only when the sink thread sleeps). The sink thread drains every queue,
+// hands the frames to FrameSink::write in batches, and sleeps on the semaphore when all are
+// empty: no polling.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
