@@ -190,13 +190,10 @@ EngineStats Engine::stats() const {
     t.controls_rejected = c.controls_rejected.load(std::memory_order_acquire);
     t.muted = c.muted.load(std::memory_order_relaxed);
     t.latency_seconds = static_cast<double>(c.latency_us.load(std::memory_order_relaxed)) / 1e6;
-    t.latency_max_ns = c.latency_max_ns.load(std::memory_order_relaxed);
-    const std::int64_t sum = c.latency_sum_ns.load(std::memory_order_relaxed);
-    t.latency_mean_ns = t.frames > 0 ? static_cast<double>(sum) / static_cast<double>(t.frames) : 0.0;
-    // A quantile is its bucket's upper bound, which can lie above the largest value recorded:
-    // never report a percentile above the exact maximum.
-    t.latency_p50_ns = std::min(c.latency.quantile_ns(0.5), t.latency_max_ns);
-    t.latency_p99_ns = std::min(c.latency.quantile_ns(0.99), t.latency_max_ns);
+    t.latency_max_ns = c.latency.max();
+    t.latency_mean_ns = c.latency.mean();
+    t.latency_p50_ns = c.latency.quantile(0.5);
+    t.latency_p99_ns = c.latency.quantile(0.99);
     out.streams.push_back(t);
   }
   return out;

@@ -40,7 +40,7 @@ struct StreamStats {
   bool muted = false;
   std::int64_t latency_max_ns = 0;     // emit - audio arrival
   double latency_mean_ns = 0.0;
-  std::int64_t latency_p50_ns = 0;     // histogram bucket upper bounds (within 19 %)
+  std::int64_t latency_p50_ns = 0;     // histogram bucket upper bounds (within 25 %)
   std::int64_t latency_p99_ns = 0;
 };
 

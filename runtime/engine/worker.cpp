@@ -335,8 +335,6 @@ void Worker::emit(EngineStream& s) noexcept {
     const std::int64_t now = rt::steady_now_ns();
     std::uint64_t misses = 0;
     std::uint64_t dropped = 0;
-    std::int64_t max_latency = s.counters.latency_max_ns.load(std::memory_order_relaxed);
-    std::int64_t sum_latency = 0;
     // The look-ahead these frames were released with (a latency control may have just changed it).
     const std::optional<double> lookahead = s.pipeline.latency();
     const std::int32_t lookahead_us = lookahead ? static_cast<std::int32_t>(std::llround(*lookahead * 1e6)) : -1;
@@ -352,8 +350,6 @@ void Worker::emit(EngineStream& s) noexcept {
       f.present_ns = s.clock.has_wall_mapping() ? s.clock.wall_ns(f.t) : 0;
       const std::int64_t latency = std::max<std::int64_t>(now - s.arrival_ns, 0);
       s.counters.latency.record(latency);
-      max_latency = std::max(max_latency, latency);
-      sum_latency += latency;
       if (latency > s.deadline_ns) {
         ++misses;
         misses_.push({s.arrival_ns, now});
@@ -372,9 +368,6 @@ void Worker::emit(EngineStream& s) noexcept {
     c.deadline_misses.store(c.deadline_misses.load(std::memory_order_relaxed) + misses,
                             std::memory_order_relaxed);
     c.frames_dropped.store(c.frames_dropped.load(std::memory_order_relaxed) + dropped,
-                           std::memory_order_relaxed);
-    c.latency_max_ns.store(max_latency, std::memory_order_relaxed);
-    c.latency_sum_ns.store(c.latency_sum_ns.load(std::memory_order_relaxed) + sum_latency,
                            std::memory_order_relaxed);
   }
 }

@@ -26,7 +26,6 @@
 #include <thread>
 #include <vector>
 
-#include "runtime/engine/latency_histogram.h"
 #include "runtime/engine/phoneme_queue.h"
 #include "runtime/engine/ready_streams.h"
 #include "runtime/engine/stream_config.h"
@@ -35,6 +34,7 @@
 #include "runtime/engine/worker_load.h"
 #include "runtime/rt/wakeup.h"
 #include "runtime/rt/bounded_log.h"
+#include "runtime/rt/latency_histogram.h"
 #include "runtime/rt/platform_stall_probe.h"
 #include "runtime/rt/stream_clock.h"
 #include "runtime/sinks/sink_runner.h"
@@ -59,10 +59,8 @@ struct StreamCounters {
   std::atomic<std::uint64_t> controls_rejected{0};
   std::atomic<std::int64_t> latency_us{0};  // the look-ahead in force (live controls change it)
   std::atomic<bool> muted{false};
-  std::atomic<std::int64_t> latency_max_ns{0};
-  std::atomic<std::int64_t> latency_sum_ns{0};
   std::atomic<bool> finished{false};
-  LatencyHistogram latency;
+  rt::CoarseHistogram latency;  // emit - audio arrival, ns, per frame
 };
 
 // Everything of one stream. Built on the control thread; after start() only the worker holding

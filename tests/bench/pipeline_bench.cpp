@@ -3,7 +3,7 @@
 // curves), one VoicePipeline frame at 48 kHz / 60 fps, the bench's histogram record, and the
 // compute probe `jali bench` reports. OSC encoding is in net_bench.cpp, analysis kernels in
 // analysis_bench.cpp. Run:
-//   build/<dir>/tests/jali_microbench --benchmark_filter='Solver|Sampler|Pipeline|Hdr' --benchmark_repetitions=5
+//   build/<dir>/tests/jali_microbench --benchmark_filter='Solver|Sampler|Pipeline|Histogram' --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -17,7 +17,7 @@
 #include "coarticulation/viseme_table.h"
 #include "runtime/formats/audio_file.h"
 #include "tools/bench/bench_material.h"
-#include "tools/bench/hdr_histogram.h"
+#include "runtime/rt/latency_histogram.h"
 #include "runtime/formats/phoneme_file.h"
 #include "runtime/pipeline/voice_pipeline.h"
 
@@ -195,8 +195,8 @@ void BM_PipelineRoundRobin48k(benchmark::State& state) {
 }
 BENCHMARK(BM_PipelineRoundRobin48k)->Arg(1)->Arg(16)->Arg(128)->Arg(512)->Unit(benchmark::kMicrosecond);
 
-void BM_HdrRecord(benchmark::State& state) {
-  jali::bench::HdrHistogram h;
+void BM_HistogramRecord(benchmark::State& state) {
+  jali::rt::FineHistogram h;
   std::int64_t v = 12345;
   for (auto _ : state) {
     h.record(v);
@@ -205,6 +205,6 @@ void BM_HdrRecord(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_HdrRecord);
+BENCHMARK(BM_HistogramRecord);
 
 }  // namespace

@@ -3,7 +3,7 @@
 #include <thread>
 #include <vector>
 
-#include "runtime/engine/latency_histogram.h"
+#include "runtime/rt/latency_histogram.h"
 #include "runtime/engine/phoneme_queue.h"
 
 using namespace jali;
@@ -72,24 +72,23 @@ TEST_CASE("phoneme queue under several producers: bounded, per-producer order, n
   CHECK(popped == q.pushed());
 }
 
-TEST_CASE("latency histogram quantiles bound the recorded values within a quarter octave", "[engine][stats]") {
-  LatencyHistogram h;
-  CHECK(h.quantile_ns(0.5) == 0);
+TEST_CASE("per-stream latency histogram: quantiles bound the recorded values within a quarter octave", "[engine][stats]") {
+  rt::CoarseHistogram h;
+  CHECK(h.quantile(0.5) == 0);
   for (int i = 0; i < 99; ++i) h.record(50'000);  // 50 µs
   h.record(3'000'000);                            // one 3 ms outlier
-  const auto p50 = h.quantile_ns(0.5);
+  const auto p50 = h.quantile(0.5);
   CHECK(p50 >= 50'000);
-  CHECK(p50 <= 50'000 * 5 / 4 + 1000);
-  CHECK(h.quantile_ns(0.99) == p50);
-  CHECK(h.quantile_ns(1.0) >= 3'000'000);
-  CHECK(h.quantile_ns(1.0) <= 3'000'000 * 5 / 4 + 1000);
-  for (std::int64_t ns : {0LL, 999LL, 1000LL, 1024LL, 1500LL, 2047LL, 2048LL, 123456LL, 7'000'000'000LL}) {
-    const int b = LatencyHistogram::bucket_of(ns);
+  CHECK(p50 <= 50'000 * 5 / 4);
+  CHECK(h.quantile(0.99) == p50);
+  CHECK(h.quantile(1.0) == 3'000'000);  // capped by the exact maximum
+  CHECK(h.max() == 3'000'000);
+  CHECK(h.mean() == Approx((99 * 50'000.0 + 3'000'000.0) / 100));
+  for (std::int64_t ns : {0LL, 3LL, 999LL, 1000LL, 1024LL, 1500LL, 2047LL, 2048LL, 123456LL, 7'000'000'000LL}) {
+    const int b = rt::CoarseHistogram::index_of(ns);
     REQUIRE(b >= 0);
-    REQUIRE(b < LatencyHistogram::kBuckets);
-    if (ns < 4'000'000'000LL) {
-      CHECK(LatencyHistogram::upper_ns(b) > ns);
-      CHECK(LatencyHistogram::upper_ns(b) <= std::max<std::int64_t>(ns * 5 / 4 + 1, 1024));
-    }
+    REQUIRE(b < rt::CoarseHistogram::kBuckets);
+    CHECK(rt::CoarseHistogram::upper_of(b) >= ns);
+    CHECK(rt::CoarseHistogram::upper_of(b) <= std::max<std::int64_t>(ns * 5 / 4, 3));
   }
 }

@@ -11,13 +11,13 @@
 #include <thread>
 
 #include "tools/bench/bench_report.h"
-#include "tools/bench/hdr_histogram.h"
+#include "runtime/rt/latency_histogram.h"
 #include "coarticulation/vocabulary/input_error.h"
 #include "runtime/rt/huge_page_heap.h"
 #include "tests/scoped_env.h"
 #include "tests/tools/cli_support.h"
 
-using jali::bench::HdrHistogram;
+using jali::rt::FineHistogram;
 using nlohmann::json;
 
 namespace {
@@ -267,14 +267,14 @@ TEST_CASE("bench: --cpu-latency -1 runs without a CPU latency request and says s
   CHECK(j["frames"].get<std::uint64_t>() > 0);
 }
 
-TEST_CASE("bench: histogram values are exact below 128 and within 1/128 above, quantiles by rank") {
-  HdrHistogram h;
+TEST_CASE("histogram: values are exact below 128 and within 1/128 above, quantiles by rank") {
+  FineHistogram h;
   CHECK(h.quantile(0.5) == 0);
-  for (std::int64_t v = 0; v < 128; ++v) CHECK(HdrHistogram::upper_of(HdrHistogram::index_of(v)) == v);
+  for (std::int64_t v = 0; v < 128; ++v) CHECK(FineHistogram::upper_of(FineHistogram::index_of(v)) == v);
   std::mt19937_64 rng(7);
   for (int i = 0; i < 20000; ++i) {
     const auto v = static_cast<std::int64_t>(rng() % (std::uint64_t{1} << 39));
-    const std::int64_t up = HdrHistogram::upper_of(HdrHistogram::index_of(v));
+    const std::int64_t up = FineHistogram::upper_of(FineHistogram::index_of(v));
     REQUIRE(up >= v);
     REQUIRE(static_cast<double>(up - v) <= static_cast<double>(v) / 128.0);
   }
@@ -289,7 +289,7 @@ TEST_CASE("bench: histogram values are exact below 128 and within 1/128 above, q
   const auto p99 = static_cast<double>(h.quantile(0.99));
   CHECK(p99 >= 990'000.0);
   CHECK(p99 <= 990'000.0 * (1.0 + 1.0 / 128));
-  HdrHistogram g;
+  FineHistogram g;
   g.record(5'000'000);
   g.merge(h);
   CHECK(g.count() == 1001);

@@ -122,7 +122,7 @@ BenchMaterial load(const BenchSettings& s) {
 
 }  // namespace
 
-Percentiles Percentiles::of(const HdrHistogram& h, double ns_per_unit) {
+Percentiles Percentiles::of(const rt::FineHistogram& h, double ns_per_unit) {
   Percentiles p;
   p.p50 = static_cast<double>(h.quantile(0.50)) / ns_per_unit;
   p.p90 = static_cast<double>(h.quantile(0.90)) / ns_per_unit;
@@ -134,8 +134,8 @@ Percentiles Percentiles::of(const HdrHistogram& h, double ns_per_unit) {
   return p;
 }
 
-HdrHistogram probe_compute(const BenchMaterial& m, const BenchSettings& s) {
-  HdrHistogram h;
+rt::FineHistogram probe_compute(const BenchMaterial& m, const BenchSettings& s) {
+  rt::FineHistogram h;
   const auto rate = static_cast<double>(m.clip.sample_rate);
   const double latency = s.latency_ms / 1000.0;
   const std::vector<std::uint64_t> release = release_samples(m, s.aligner_lag_ms / 1000.0);
@@ -176,11 +176,11 @@ BenchResult run_bench(const BenchSettings& s) {
   // An unwritable trace fails now, not after the material is loaded and probed.
   if (!s.trace_path.empty() && !std::ofstream(s.trace_path)) throw InputError("--trace: cannot write " + s.trace_path);
   const BenchMaterial m = load(s);
-  const HdrHistogram compute = probe_compute(m, s);
+  const rt::FineHistogram compute = probe_compute(m, s);
   return run_bench(s, m, compute);
 }
 
-BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrHistogram& compute) {
+BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const rt::FineHistogram& compute) {
   validate(s);
   BenchResult r;
   r.settings = s;
@@ -335,7 +335,7 @@ CapacityResult find_capacity(const BenchSettings& base, int limit, void (*progre
   BenchSettings s = base;
   s.realtime = true;
   const BenchMaterial m = load(s);
-  const HdrHistogram compute = probe_compute(m, s);
+  const rt::FineHistogram compute = probe_compute(m, s);
   CapacityResult c;
   const int repeats = std::max(1, base.capacity_trials);
   auto run_once = [&](int n, int k, BenchResult& r) {
@@ -407,7 +407,7 @@ std::vector<SweepRow> sweep_latency(const BenchSettings& s, const std::vector<do
     if (!(l >= 0.0)) throw InputError("--sweep-latency: look-aheads must be >= 0 ms");
     BenchSettings ls = s;
     ls.latency_ms = l;
-    const HdrHistogram compute = probe_compute(m, ls);
+    const rt::FineHistogram compute = probe_compute(m, ls);
     VoicePipeline p(pipeline_config(s, m, l / 1000.0));
     std::vector<Frame> frames;
     std::vector<Frame> buf(64);

@@ -9,7 +9,7 @@
 
 #include "tools/bench/bench_material.h"
 #include "tools/bench/bench_trace.h"
-#include "tools/bench/hdr_histogram.h"
+#include "runtime/rt/latency_histogram.h"
 
 namespace jali::bench {
 
@@ -69,7 +69,7 @@ struct BenchSettings {
 struct Percentiles {
   double p50 = 0, p90 = 0, p99 = 0, p999 = 0, max = 0, mean = 0;
   std::uint64_t count = 0;
-  static Percentiles of(const HdrHistogram& h, double ns_per_unit);
+  static Percentiles of(const rt::FineHistogram& h, double ns_per_unit);
 };
 
 struct BenchResult {
@@ -121,11 +121,11 @@ struct BenchResult {
 
 // The per-frame compute probe: one VoicePipeline on this thread, fed exactly up to each frame's
 // release point, timing push + pull per frame (steady_clock, ~20 ns overhead).
-HdrHistogram probe_compute(const BenchMaterial& m, const BenchSettings& s);
+rt::FineHistogram probe_compute(const BenchMaterial& m, const BenchSettings& s);
 
 // One run. Loads the material (or takes it) and fills everything above.
 BenchResult run_bench(const BenchSettings& s);
-BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const HdrHistogram& compute);
+BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const rt::FineHistogram& compute);
 
 // The largest stream count in [1, limit] whose real-time run has zero drops and no deadline miss
 // outside a platform stall (strict_misses: zero misses); `progress` (may be null) gets one line

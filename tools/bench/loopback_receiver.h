@@ -13,7 +13,7 @@
 #include <thread>
 
 #include "net/udp_socket.h"
-#include "tools/bench/hdr_histogram.h"
+#include "runtime/rt/latency_histogram.h"
 
 namespace jali::bench {
 
@@ -34,7 +34,7 @@ class LoopbackReceiver {
   void stop() noexcept;
 
   // After stop().
-  const HdrHistogram& latency() const noexcept { return *latency_; }  // ns, per bundle datagram
+  const rt::FineHistogram& latency() const noexcept { return *latency_; }  // ns, per bundle datagram
   std::uint64_t datagrams() const noexcept { return datagrams_; }
   std::uint64_t malformed() const noexcept { return malformed_; }
 
@@ -43,7 +43,7 @@ class LoopbackReceiver {
 
   net::UdpSocket socket_;
   net::Endpoint endpoint_;
-  std::unique_ptr<HdrHistogram> latency_ = std::make_unique<HdrHistogram>();
+  std::unique_ptr<rt::FineHistogram> latency_ = std::make_unique<rt::FineHistogram>();
   std::uint64_t datagrams_ = 0;
   std::uint64_t malformed_ = 0;
   std::chrono::microseconds read_every_;

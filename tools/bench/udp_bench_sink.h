@@ -19,7 +19,7 @@
 #include "net/datagram_batch.h"
 #include "net/frame_encoder.h"
 #include "net/udp_socket.h"
-#include "tools/bench/hdr_histogram.h"
+#include "runtime/rt/latency_histogram.h"
 #include "runtime/sinks/frame_sink.h"
 
 namespace jali::bench {
@@ -31,8 +31,8 @@ class UdpBenchSink final : public sinks::FrameSink, private net::DatagramSink {
   void write(std::span<const Frame> frames) override;
   void close() override {}
 
-  const HdrHistogram& engine_latency() const noexcept { return *engine_; }
-  const HdrHistogram& send_latency() const noexcept { return *send_; }
+  const rt::FineHistogram& engine_latency() const noexcept { return *engine_; }
+  const rt::FineHistogram& send_latency() const noexcept { return *send_; }
   std::uint64_t frames() const noexcept { return frames_; }
   std::uint64_t datagrams_sent() const noexcept { return counts_.sent; }
   std::uint64_t datagrams_dropped() const noexcept { return counts_.would_block + counts_.errors; }
@@ -48,8 +48,8 @@ class UdpBenchSink final : public sinks::FrameSink, private net::DatagramSink {
   net::FrameEncoder encoder_;
   // Arrival instants of the frames whose datagrams are all in the batch, not yet sent.
   std::vector<std::int64_t> unsent_arrivals_;
-  std::unique_ptr<HdrHistogram> engine_ = std::make_unique<HdrHistogram>();
-  std::unique_ptr<HdrHistogram> send_ = std::make_unique<HdrHistogram>();
+  std::unique_ptr<rt::FineHistogram> engine_ = std::make_unique<rt::FineHistogram>();
+  std::unique_ptr<rt::FineHistogram> send_ = std::make_unique<rt::FineHistogram>();
   std::uint64_t frames_ = 0;
   net::SendCounts counts_;
   std::uint64_t encode_errors_ = 0;
