@@ -5,7 +5,7 @@
 #include <thread>
 #include <utility>
 
-#include "runtime/audio/audio_playback_resampler.h"
+#include "analysis/resampler.h"
 #include "runtime/rt/wall_clock.h"
 
 namespace jali::cli {

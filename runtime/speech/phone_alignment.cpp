@@ -8,7 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "runtime/speech/pocketsphinx_resampler.h"
+#include "analysis/resampler.h"
 
 namespace jali::speech {
 

@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "analysis/resampler.h"
 #include "coarticulation/notation.h"
-#include "runtime/speech/pocketsphinx_resampler.h"
 
 namespace jali::speech {
 

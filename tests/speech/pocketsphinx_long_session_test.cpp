@@ -9,9 +9,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "analysis/resampler.h"
 #include "pocketsphinx_test_corpus.h"
 #include "runtime/speech/pocketsphinx_recognizer.h"
-#include "runtime/speech/pocketsphinx_resampler.h"
 #include "runtime/speech/pocketsphinx_scoring.h"
 
 using namespace jali;

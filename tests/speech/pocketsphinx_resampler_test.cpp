@@ -4,12 +4,13 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <stdexcept>
 #include <vector>
 
-#include "runtime/speech/pocketsphinx_resampler.h"
+#include "analysis/resampler.h"
 
-using jali::speech::StreamingResampler;
+using jali::StreamingResampler;
 
 namespace {
 
@@ -103,4 +104,25 @@ TEST_CASE("resampler: rates outside 8-384 kHz are refused", "[speech][resampler]
   CHECK_THROWS_AS(StreamingResampler(0, 16000), std::invalid_argument);
   CHECK_THROWS_AS(StreamingResampler(48000, 4000), std::invalid_argument);
   CHECK_THROWS_AS(StreamingResampler(400000, 16000), std::invalid_argument);
+}
+
+TEST_CASE("resampler: a whole clip converts as the stream does, to any rate", "[speech][resampler]") {
+  // Playback: espeak-ng's 22.05 kHz to a 48 kHz device; the bench: 48 kHz to 44.1 kHz.
+  for (auto [from, to] : {std::pair{22050, 48000}, std::pair{48000, 44100}, std::pair{48000, 16000}}) {
+    const auto x = sine(from, 1000.0, 0.5);
+    const std::vector<float> y = jali::resample_clip(x, from, to);
+    REQUIRE(y.size() == static_cast<std::size_t>(std::llround(static_cast<double>(x.size()) * to / from)));
+    StreamingResampler r(from, to);
+    std::vector<float> streamed;
+    r.process(x, streamed);
+    r.finish(streamed);
+    CHECK(streamed == y);
+    double max_err = 0;
+    for (std::size_t j = 200; j + 200 < y.size(); ++j)
+      max_err = std::max(max_err, std::abs(y[j] - 0.5 * std::sin(2 * std::numbers::pi * 1000.0 * static_cast<double>(j) / to)));
+    INFO(from << " -> " << to);
+    CHECK(max_err < 2e-3);
+  }
+  const std::vector<float> same{0.5f, -0.25f};
+  CHECK(jali::resample_clip(same, 48000, 48000) == same);
 }

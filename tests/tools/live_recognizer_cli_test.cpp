@@ -16,7 +16,7 @@
 #include "net/net_test_support.h"
 #include "runtime/formats/audio_file.h"
 #include "runtime/audio/audio_playback.h"
-#include "runtime/audio/audio_playback_resampler.h"
+#include "analysis/resampler.h"
 #include "tools/cli_support.h"
 
 using jali::test::run_jali;

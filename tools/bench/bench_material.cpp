@@ -4,47 +4,21 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <numbers>
 #include <stdexcept>
 
+#include "analysis/resampler.h"
 #include "coarticulation/vocabulary/input_error.h"
 #include "runtime/formats/audio_file.h"
 #include "runtime/formats/phoneme_file.h"
 
 namespace jali::bench {
 
-std::vector<float> resample(const std::vector<float>& in, int from_rate, int to_rate) {
-  if (from_rate == to_rate || in.empty()) return in;
-  constexpr int kZeros = 32;
-  const double ratio = static_cast<double>(to_rate) / from_rate;
-  const double cutoff = 0.95 * std::min(1.0, ratio);  // of the input Nyquist
-  const auto out_n = static_cast<std::size_t>(std::floor(static_cast<double>(in.size()) * ratio));
-  const double half = kZeros / cutoff;  // half width in input samples
-  std::vector<float> out(out_n);
-  const auto n = static_cast<long>(in.size());
-  for (std::size_t j = 0; j < out_n; ++j) {
-    const double x = static_cast<double>(j) / ratio;  // position in input samples
-    const long lo = std::max<long>(0, static_cast<long>(std::ceil(x - half)));
-    const long hi = std::min<long>(n - 1, static_cast<long>(std::floor(x + half)));
-    double acc = 0.0;
-    for (long i = lo; i <= hi; ++i) {
-      const double d = static_cast<double>(i) - x;
-      const double a = std::numbers::pi * cutoff * d;
-      const double sinc = std::abs(a) < 1e-12 ? 1.0 : std::sin(a) / a;
-      const double w = 0.42 + 0.5 * std::cos(std::numbers::pi * d / half) + 0.08 * std::cos(2 * std::numbers::pi * d / half);
-      acc += in[static_cast<std::size_t>(i)] * cutoff * sinc * w;
-    }
-    out[j] = static_cast<float>(acc);
-  }
-  return out;
-}
-
 BenchMaterial load_material(const std::string& audio_path, const std::string& phoneme_path, int rate,
                             double seconds) {
   AudioClip one = read_audio_file(audio_path);
   const AlignedSpeech speech = read_phoneme_file(phoneme_path);
   const int source_rate = one.sample_rate;
-  one.samples = resample(one.samples, one.sample_rate, rate);
+  one.samples = resample_clip(one.samples, one.sample_rate, rate);
   one.sample_rate = rate;
   const double period = std::max(one.duration_seconds(), speech.duration.seconds);
   const auto period_samples = static_cast<std::size_t>(std::ceil(period * rate));

@@ -36,11 +36,7 @@ struct PhasedMaterial {
 // `in_step`: every offset 0 (every stream plays the material from the start).
 PhasedMaterial phase_streams(const BenchMaterial& m, int streams, bool in_step = false);
 
-// Band-limited resampling by a windowed sinc (Blackman window, 32 zero crossings a side, cutoff
-// at 0.95 x the lower Nyquist frequency). Offline: O(n x 64) multiply-adds, no streaming state.
-std::vector<float> resample(const std::vector<float>& in, int from_rate, int to_rate);
-
-// Reads `audio_path` + `phoneme_path`, resamples to `rate` when they differ, and tiles the pair
+// Reads `audio_path` + `phoneme_path`, resamples to `rate` when they differ (resample_clip), and tiles the pair
 // (each copy's phonemes shifted by the copy's start; silence pads the audio to the phonemes'
 // end) until it covers `seconds`.
 BenchMaterial load_material(const std::string& audio_path, const std::string& phoneme_path, int rate,

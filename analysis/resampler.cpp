@@ -1,4 +1,4 @@
-#include "runtime/speech/pocketsphinx_resampler.h"
+#include "analysis/resampler.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,9 @@
 #include <stdexcept>
 #include <string>
 
-namespace jali::speech {
+#include "analysis/kaiser.h"
+
+namespace jali {
 
 namespace {
 
@@ -20,18 +22,6 @@ constexpr double kKaiserBeta = 8.0;
 // model's highest mel filter (6.8 kHz, -upperf in the en-us feat.params).
 constexpr double kPassFraction = 0.9;
 
-double bessel_i0(double x) {
-  double sum = 1.0;
-  double term = 1.0;
-  for (int k = 1; k < 64; ++k) {
-    const double f = x / (2.0 * k);
-    term *= f * f;
-    sum += term;
-    if (term < 1e-17 * sum) break;
-  }
-  return sum;
-}
-
 }  // namespace
 
 StreamingResampler::StreamingResampler(int input_rate, int output_rate)
@@ -43,7 +33,7 @@ StreamingResampler::StreamingResampler(int input_rate, int output_rate)
   cutoff_ = kPassFraction * std::min(1.0, static_cast<double>(output_rate) / input_rate);
   half_ = static_cast<int>(std::ceil(kZeroCrossings / cutoff_));
   table_.resize(static_cast<std::size_t>(half_) * kTableSteps + 2);
-  const double i0_beta = bessel_i0(kKaiserBeta);
+  const double i0_beta = analysis::bessel_i0(kKaiserBeta);
   for (std::size_t i = 0; i < table_.size(); ++i) {
     const double u = static_cast<double>(i) / kTableSteps;
     const double r = u / half_;
@@ -53,7 +43,7 @@ StreamingResampler::StreamingResampler(int input_rate, int output_rate)
     }
     const double arg = std::numbers::pi * cutoff_ * u;
     const double sinc = u == 0.0 ? 1.0 : std::sin(arg) / arg;
-    const double window = bessel_i0(kKaiserBeta * std::sqrt(1.0 - r * r)) / i0_beta;
+    const double window = analysis::bessel_i0(kKaiserBeta * std::sqrt(1.0 - r * r)) / i0_beta;
     table_[i] = static_cast<float>(cutoff_ * sinc * window);
   }
 }
@@ -138,4 +128,14 @@ void StreamingResampler::finish(std::vector<float>& out) {
   compact();
 }
 
-}  // namespace jali::speech
+std::vector<float> resample_clip(std::span<const float> in, int in_rate, int out_rate) {
+  if (in_rate == out_rate) return {in.begin(), in.end()};
+  StreamingResampler resampler(in_rate, out_rate);
+  std::vector<float> out;
+  out.reserve(static_cast<std::size_t>(static_cast<double>(in.size()) * out_rate / in_rate) + 2);
+  resampler.process(in, out);
+  resampler.finish(out);
+  return out;
+}
+
+}  // namespace jali
