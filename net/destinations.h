@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "net/publisher.h"
+#include "net/frame_sender.h"
 
 namespace jali::net {
 

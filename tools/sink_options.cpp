@@ -24,7 +24,7 @@ void OscAndMeterSinks::attach(const SinkOptions& options, engine::Engine& engine
   net::EncoderConfig common;
   common.fps = static_cast<float>(fps);
   common.latency_ms = static_cast<float>(latency_ms);
-  net::PublisherConfig pc;
+  net::SenderConfig pc;
   // Also without --osc: a --profile or --map given alone is refused there.
   pc.destinations = net::destinations_from_options(options.osc, options.profiles, options.maps, common);
   if (!pc.destinations.empty()) {

@@ -1,12 +1,14 @@
 #pragma once
-// A frame sink that publishes over UDP/OSC through net::Publisher (one bundle per frame, every
-// configured destination and profile). The sink thread only queues frames for the publisher's
-// own thread, so a slow network never reaches the engine. Time tag: the frame's presentation
-// time, Frame::present_ns (the wall time of t_k on its stream's clock); its emit time for a
-// frame without one (no audio ever arrived).
+// A frame sink that publishes over UDP/OSC (one bundle per frame, every configured destination
+// and profile): the one send path, net::FrameSender, run on the sink thread. That thread is
+// already the engine's hand-over (its queues never block a worker) and the sockets never block,
+// so a slow network never reaches the engine. The frames of one write() are sent together, a
+// system call per batch of datagrams. Time tag: the frame's presentation time,
+// Frame::present_ns (the wall time of t_k on its stream's clock); its emit time for a frame
+// without one (no audio ever arrived).
 #include <span>
 
-#include "net/publisher.h"
+#include "net/frame_sender.h"
 #include "runtime/sinks/frame_sink.h"
 
 namespace jali::sinks {
@@ -14,17 +16,18 @@ namespace jali::sinks {
 class OscPublisherSink : public FrameSink {
  public:
   // Throws InputError (bad map, socket failure).
-  explicit OscPublisherSink(net::PublisherConfig config) : publisher_(std::move(config)) {}
+  explicit OscPublisherSink(net::SenderConfig config) : sender_(std::move(config)) {}
 
   void write(std::span<const Frame> frames) override {
-    for (const Frame& f : frames) publisher_.submit(f, f.present_ns);  // a full queue drops and counts
+    for (const Frame& f : frames) sender_.add(f, f.present_ns);  // flushes itself every kMaxPending
+    sender_.flush();
   }
-  void close() override { publisher_.stop(); }
+  void close() override {}
 
-  net::PublisherStats stats() const noexcept { return publisher_.stats(); }
+  net::PublisherStats stats() const noexcept { return sender_.stats(); }
 
  private:
-  net::Publisher publisher_;
+  net::FrameSender sender_;
 };
 
 }  // namespace jali::sinks

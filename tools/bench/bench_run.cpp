@@ -15,9 +15,11 @@
 
 #include "tools/bench/cpu_holder.h"
 #include "tools/bench/loopback_receiver.h"
-#include "tools/bench/udp_bench_sink.h"
+#include "tools/bench/send_timing.h"
 #include "runtime/engine/engine.h"
 #include "runtime/engine/replay_feeder.h"
+#include "runtime/sinks/osc_publisher_sink.h"
+#include "net/destinations.h"
 #include "coarticulation/vocabulary/input_error.h"
 #include "runtime/pipeline/offline_render.h"
 #include "runtime/rt/cpu_affinity.h"
@@ -187,8 +189,19 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const rt::
   r.material = m.source;
   r.compute_us = Percentiles::of(compute, 1e3);
 
-  LoopbackReceiver receiver(s.realtime ? std::chrono::microseconds{0} : kMaxModeReceiverPeriod);
-  auto sink = std::make_unique<UdpBenchSink>(receiver.endpoint(), s.profile, s.fps, s.latency_ms);
+  // Room for every frame of the run (the material lasts `seconds`), and a margin.
+  const auto expected_frames = static_cast<std::size_t>(s.streams * (s.seconds + 1.0) * s.fps) + 1024;
+  LoopbackReceiver receiver(s.realtime ? std::chrono::microseconds{0} : kMaxModeReceiverPeriod, expected_frames);
+  // The send path users ship (`jali stream --osc`, sink_options.cpp): destinations from the
+  // options, an OscPublisherSink (net::FrameSender on the sink thread); the bench only observes.
+  SendTiming timing(expected_frames);
+  net::EncoderConfig common;
+  common.fps = static_cast<float>(s.fps);
+  common.latency_ms = static_cast<float>(s.latency_ms);
+  net::SenderConfig osc;
+  osc.destinations = net::destinations_from_options({receiver.endpoint().to_string()}, {s.profile}, {}, common);
+  osc.observer = &timing;
+  auto sink = std::make_unique<sinks::OscPublisherSink>(std::move(osc));
   const double heap_before = heap_in_use_kb();
   engine::EngineConfig ec;
   ec.workers = s.workers;
@@ -313,13 +326,15 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const rt::
   const engine::StreamStats total = engine.stats().total();
   r.frames = total.frames;
   r.deadline_misses = total.deadline_misses;
-  r.datagrams_sent = sink->datagrams_sent();
+  const net::PublisherStats sent = sink->stats();
+  r.datagrams_sent = sent.datagrams_sent;
   r.datagrams_received = receiver.datagrams();
   const std::uint64_t lost = r.datagrams_sent > r.datagrams_received ? r.datagrams_sent - r.datagrams_received : 0;
-  r.drops = total.audio_blocks_dropped + total.phonemes_dropped + total.frames_dropped + sink->datagrams_dropped() + lost;
-  r.engine_latency_ms = Percentiles::of(sink->engine_latency(), 1e6);
-  r.latency_ms = Percentiles::of(sink->send_latency(), 1e6);
-  r.receiver_latency_ms = Percentiles::of(receiver.latency(), 1e6);
+  r.drops = total.audio_blocks_dropped + total.phonemes_dropped + total.frames_dropped + sent.frames_dropped +
+            sent.datagrams_dropped + sent.send_errors + lost;
+  r.engine_latency_ms = Percentiles::of(timing.engine_latency(), 1e6);
+  r.latency_ms = Percentiles::of(timing.send_latency(), 1e6);
+  r.receiver_latency_ms = Percentiles::of(receiver.latency(timing.sent()), 1e6);
   r.audio_seconds = static_cast<double>(total.audio_frames) / m.clip.sample_rate;
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const double used = std::min<double>(s.workers, cores);

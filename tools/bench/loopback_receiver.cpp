@@ -2,19 +2,21 @@
 
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstring>
 #include <thread>
 #include <vector>
 
-#include "net/time_tag.h"
 #include "runtime/rt/thread_name.h"
 #include "runtime/rt/wall_clock.h"
 
 namespace jali::bench {
 
-LoopbackReceiver::LoopbackReceiver(std::chrono::microseconds read_every) : read_every_(read_every) {
+LoopbackReceiver::LoopbackReceiver(std::chrono::microseconds read_every, std::size_t expected_datagrams)
+    : read_every_(read_every) {
+  received_.reserve(expected_datagrams);
   socket_ = net::UdpSocket::bound(net::parse_endpoint("127.0.0.1:0", -1, "bench receiver"));
   // Hundreds of streams at 60 fps are tens of thousands of datagrams a second: a large receive
   // buffer keeps scheduling hiccups of this thread from turning into loss (the kernel may cap
@@ -66,10 +68,27 @@ void LoopbackReceiver::run() noexcept {
       }
       std::uint64_t ntp = 0;
       for (std::size_t i = 8; i < 16; ++i) ntp = (ntp << 8) | static_cast<std::uint8_t>(d.buffer[i]);
-      const std::int64_t sent_arrival = net::TimeTag{ntp}.to_unix_ns();
-      latency_->record(now - sent_arrival);
+      received_.push_back({ntp, now});
     }
   }
+}
+
+rt::FineHistogram LoopbackReceiver::latency(const std::vector<SentFrame>& sent) {
+  std::vector<SentFrame> by_tag(sent);
+  std::stable_sort(by_tag.begin(), by_tag.end(),
+                   [](const SentFrame& a, const SentFrame& b) { return a.tag_ntp < b.tag_ntp; });
+  rt::FineHistogram h;
+  unmatched_ = 0;
+  for (const Received& r : received_) {
+    const auto it = std::lower_bound(by_tag.begin(), by_tag.end(), r.tag_ntp,
+                                     [](const SentFrame& f, std::uint64_t tag) { return f.tag_ntp < tag; });
+    if (it == by_tag.end() || it->tag_ntp != r.tag_ntp) {
+      ++unmatched_;
+      continue;
+    }
+    h.record(r.at_ns - it->audio_arrival_ns);
+  }
+  return h;
 }
 
 }  // namespace jali::bench
