@@ -9,9 +9,16 @@
 #include <string>
 #include <vector>
 
-#include "net/frame_sender.h"
+#include "net/frame_encoder.h"
+#include "net/udp_socket.h"
 
 namespace jali::net {
+
+// Where one stream of frames goes, and how it is encoded there.
+struct DestinationConfig {
+  Endpoint endpoint;
+  EncoderConfig encoder;
+};
 
 std::vector<DestinationConfig> destinations_from_options(const std::vector<std::string>& osc,
                                                          const std::vector<std::string>& profile,

@@ -21,10 +21,8 @@
 #include <cstdint>
 #include <span>
 #include <string_view>
-#include <variant>
 
 #include "coarticulation/vocabulary/phoneme.h"
-#include "runtime/rt/spsc_ring.h"
 
 namespace jali::net {
 
@@ -64,25 +62,5 @@ struct IngestCounters {
 
 // Decodes one datagram; delivers every valid message to sink, counts the rest.
 void decode_ingest(std::span<const std::byte> packet, IngestSink& sink, IngestCounters& counters) noexcept;
-
-// A ready-made sink: a bounded lock-free SPSC queue the engine drains (try_pop never blocks).
-// Full queue: the event is dropped and counted.
-using IngestEvent = std::variant<IngestPhoneme, IngestControl>;
-class IngestQueue final : public IngestSink {
- public:
-  explicit IngestQueue(std::size_t capacity) : queue_(capacity) {}
-  void on_phoneme(const IngestPhoneme& p) noexcept override { push(IngestEvent{p}); }
-  void on_control(const IngestControl& c) noexcept override { push(IngestEvent{c}); }
-  // Consumer thread only.
-  bool try_pop(IngestEvent& out) noexcept { return queue_.try_pop(out); }
-  std::uint64_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
-
- private:
-  void push(const IngestEvent& e) noexcept {
-    if (!queue_.try_push(e)) dropped_.fetch_add(1, std::memory_order_relaxed);
-  }
-  rt::SpscRing<IngestEvent> queue_;
-  std::atomic<std::uint64_t> dropped_{0};
-};
 
 }  // namespace jali::net

@@ -54,7 +54,7 @@ jali_test_suite(architecture_tests architecture)
 target_compile_definitions(architecture_tests PRIVATE JALI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 jali_test_suite(analysis_tests analysis LIBS jali_analysis jali_coarticulation kissfft::kissfft-float PkgConfig::SNDFILE)
 jali_test_suite(sources_tests sources LIBS jali_runtime_all)
-jali_test_suite(net_tests net LABELS threaded LIBS jali_net)
+jali_test_suite(net_tests net LABELS threaded LIBS jali_net jali_sinks)
 # runtime_tests hosts a real JACK client (libjack) that plays audio into the capture tests.
 pkg_check_modules(JACK REQUIRED IMPORTED_TARGET jack)
 jali_test_suite(runtime_tests runtime LABELS threaded LIBS jali_runtime_all PkgConfig::JACK)

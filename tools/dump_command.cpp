@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "net/profile.h"
-#include "net/publisher.h"
+#include "runtime/sinks/publisher.h"
 #include "net/stream_monitor.h"
 #include "net/udp_socket.h"
 #include "runtime/rt/wall_clock.h"

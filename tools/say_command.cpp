@@ -8,7 +8,7 @@
 //
 //   main thread: read line -> synthesize -> frames -> queue audio + emit frames on the playback clock
 //   device callback thread: SpscAudioRing -> speaker (audio_playback.h)
-//   publisher thread: SPSC frame queue -> UDP/OSC (net/publisher.h)
+//   publisher thread: SPSC frame queue -> UDP/OSC (runtime/sinks/publisher.h)
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -20,7 +20,7 @@
 
 #include "coarticulation/vocabulary/input_error.h"
 #include "net/destinations.h"
-#include "net/publisher.h"
+#include "runtime/sinks/publisher.h"
 #include "runtime/audio/audio_playback.h"
 #include "runtime/formats/csv_exporter.h"
 #include "runtime/formats/output_file.h"
@@ -81,14 +81,14 @@ std::optional<int> parse_say_options(int argc, char** argv, SayOptions& o) {
 }
 
 // None without --osc.
-std::unique_ptr<jali::net::Publisher> open_publisher(const SayOptions& o) {
+std::unique_ptr<jali::sinks::Publisher> open_publisher(const SayOptions& o) {
   jali::net::EncoderConfig common;
   common.fps = static_cast<float>(o.fps);
   common.latency_ms = static_cast<float>(o.latency_ms);
-  jali::net::PublisherConfig pc;
+  jali::sinks::PublisherConfig pc;
   pc.destinations = jali::net::destinations_from_options(o.osc, o.profile, o.map, common);
   if (pc.destinations.empty()) return nullptr;
-  return std::make_unique<jali::net::Publisher>(pc);
+  return std::make_unique<jali::sinks::Publisher>(pc);
 }
 
 // None with --no-play; otherwise started. Throws DeviceError.
@@ -180,7 +180,7 @@ void write_outputs(const SayOptions& o, const Transcript& t) {
                        jali::phoneme_events_to_jsonl(t.speech, "jali say: espeak-ng phoneme events (notation apple)"));
 }
 
-void print_summary(const Transcript& t, const jali::net::Publisher* publisher, const jali::AudioPlayback* playback,
+void print_summary(const Transcript& t, const jali::sinks::Publisher* publisher, const jali::AudioPlayback* playback,
                    const jali::cli::PresentedCounts& counts) {
   std::fprintf(stderr, "jali say: %llu utterance(s), %.3f s of speech, %zu phonemes, %zu frames",
                static_cast<unsigned long long>(t.utterances), t.seconds, t.speech.phonemes.size(), t.frames.size());
@@ -202,7 +202,7 @@ int run_say(int argc, char** argv) {
   SayOptions o;
   if (const auto exit_code = parse_say_options(argc, argv, o)) return *exit_code;
   if (o.text.empty() && !o.from_stdin) throw jali::InputError("jali say: give TEXT or --stdin");
-  const std::unique_ptr<jali::net::Publisher> publisher = open_publisher(o);
+  const std::unique_ptr<jali::sinks::Publisher> publisher = open_publisher(o);
   const std::unique_ptr<jali::AudioPlayback> playback = open_playback(o);
 
   jali::cli::RunSignals signals(false);

@@ -24,7 +24,7 @@ void OscAndMeterSinks::attach(const SinkOptions& options, engine::Engine& engine
   net::EncoderConfig common;
   common.fps = static_cast<float>(fps);
   common.latency_ms = static_cast<float>(latency_ms);
-  net::SenderConfig pc;
+  sinks::SenderConfig pc;
   // Also without --osc: a --profile or --map given alone is refused there.
   pc.destinations = net::destinations_from_options(options.osc, options.profiles, options.maps, common);
   if (!pc.destinations.empty()) {
@@ -39,7 +39,7 @@ void OscAndMeterSinks::attach(const SinkOptions& options, engine::Engine& engine
 
 void OscAndMeterSinks::print_exit_stats(const char* command) const {
   if (!osc_) return;
-  const net::PublisherStats ps = osc_->stats();
+  const sinks::PublisherStats ps = osc_->stats();
   std::fprintf(stderr, "%s: osc: %llu frames published, %llu dropped, %llu datagrams sent, %llu not sent\n", command,
                static_cast<unsigned long long>(ps.frames_published), static_cast<unsigned long long>(ps.frames_dropped),
                static_cast<unsigned long long>(ps.datagrams_sent),

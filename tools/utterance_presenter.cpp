@@ -19,7 +19,7 @@ void sleep_until_ns(std::int64_t t) {
 
 }  // namespace
 
-UtterancePresenter::UtterancePresenter(AudioPlayback* playback, net::Publisher* publisher, double latency_ms,
+UtterancePresenter::UtterancePresenter(AudioPlayback* playback, sinks::Publisher* publisher, double latency_ms,
                                        double fps, std::function<bool()> interrupted)
     : playback_(playback),
       publisher_(publisher),

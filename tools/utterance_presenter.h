@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "coarticulation/vocabulary/frame.h"
-#include "net/publisher.h"
+#include "runtime/sinks/publisher.h"
 #include "runtime/audio/audio_playback.h"
 
 namespace jali::cli {
@@ -28,7 +28,7 @@ class UtterancePresenter {
  public:
   // `playback` and `publisher` may be null (--no-play, no --osc); both outlive this object.
   // `interrupted` is polled between frames: true ends the utterance at once.
-  UtterancePresenter(AudioPlayback* playback, net::Publisher* publisher, double latency_ms, double fps,
+  UtterancePresenter(AudioPlayback* playback, sinks::Publisher* publisher, double latency_ms, double fps,
                      std::function<bool()> interrupted);
 
   // Plays `samples` (mono at `sample_rate`) and emits `frames` (t from 0 within the utterance)
@@ -48,7 +48,7 @@ class UtterancePresenter {
   void publish(const Frame& frame, std::int64_t due, std::int64_t lead);
 
   AudioPlayback* playback_;
-  net::Publisher* publisher_;
+  sinks::Publisher* publisher_;
   double latency_ms_;
   double fps_;
   std::function<bool()> interrupted_;

@@ -1,6 +1,6 @@
 #pragma once
 // A frame sink that publishes over UDP/OSC (one bundle per frame, every configured destination
-// and profile): the one send path, net::FrameSender, run on the sink thread. That thread is
+// and profile): the one send path, sinks::FrameSender, run on the sink thread. That thread is
 // already the engine's hand-over (its queues never block a worker) and the sockets never block,
 // so a slow network never reaches the engine. The frames of one write() are sent together, a
 // system call per batch of datagrams. Time tag: the frame's presentation time,
@@ -8,7 +8,7 @@
 // without one (no audio ever arrived).
 #include <span>
 
-#include "net/frame_sender.h"
+#include "runtime/sinks/frame_sender.h"
 #include "runtime/sinks/frame_sink.h"
 
 namespace jali::sinks {
@@ -16,7 +16,7 @@ namespace jali::sinks {
 class OscPublisherSink : public FrameSink {
  public:
   // Throws InputError (bad map, socket failure).
-  explicit OscPublisherSink(net::SenderConfig config) : sender_(std::move(config)) {}
+  explicit OscPublisherSink(sinks::SenderConfig config) : sender_(std::move(config)) {}
 
   void write(std::span<const Frame> frames) override {
     for (const Frame& f : frames) sender_.add(f, f.present_ns);  // flushes itself every kMaxPending
@@ -24,10 +24,10 @@ class OscPublisherSink : public FrameSink {
   }
   void close() override {}
 
-  net::PublisherStats stats() const noexcept { return sender_.stats(); }
+  sinks::PublisherStats stats() const noexcept { return sender_.stats(); }
 
  private:
-  net::FrameSender sender_;
+  sinks::FrameSender sender_;
 };
 
 }  // namespace jali::sinks

@@ -36,11 +36,10 @@ TEST_CASE("the architecture's arrows close no loop between folders", "[architect
   const auto loops = arrow_loops(rules);
   for (const auto& l : loops) UNSCOPED_INFO(l);
   CHECK(loops.empty());
-  // The pure layers stay below the runtime; net too, but for the real-time primitives it shares
-  // with it (runtime/rt: the SPSC ring, the clocks), which themselves include only the vocabulary.
+  // The pure layers and the wire (net) stay below the runtime and the tools.
   for (const std::string pure : {"analysis", "coarticulation", "coarticulation/vocabulary", "net"})
     for (const auto& to : rules.may_include.at(pure)) {
-      CHECK((to.rfind("runtime", 0) != 0 || (pure == "net" && to == "runtime/rt")));
+      CHECK(to.rfind("runtime", 0) != 0);
       CHECK(to.rfind("tools", 0) != 0);
     }
   CHECK(rules.may_include.at("runtime/rt") == std::set<std::string>{"coarticulation/vocabulary"});

@@ -221,21 +221,3 @@ TEST_CASE("oversized and malformed datagrams are dropped and counted", "[ingest]
   CHECK(listener.counters().malformed == 2);
   CHECK(rec.size() == 0);
 }
-
-TEST_CASE("IngestQueue hands events to a consumer thread without blocking", "[ingest]") {
-  IngestQueue q(4);
-  IngestPhoneme p;
-  p.stream = 9;
-  for (int k = 0; k < 6; ++k) q.on_phoneme(p);
-  CHECK(q.dropped() == 2);  // bounded: the producer drops and counts
-  IngestEvent e;
-  int got = 0;
-  std::thread consumer([&] {
-    while (got < 4)
-      if (q.try_pop(e)) ++got;
-  });
-  consumer.join();
-  CHECK(got == 4);
-  CHECK(std::get<IngestPhoneme>(e).stream == 9);
-  CHECK_FALSE(q.try_pop(e));
-}

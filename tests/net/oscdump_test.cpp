@@ -8,13 +8,14 @@
 #include <string>
 #include <vector>
 
-#include "net/publisher.h"
+#include "runtime/sinks/publisher.h"
 #include "runtime/rt/wall_clock.h"
 #include "net/retarget_map.h"
 #include "net_test_support.h"
 
 using namespace jali;
 using namespace jali::net;
+using namespace jali::sinks;
 using namespace std::chrono_literals;
 
 namespace {

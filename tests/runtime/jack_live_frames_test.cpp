@@ -120,8 +120,8 @@ StreamPair replay(std::span<const float> signal, int rate, double horizon, std::
   const auto h = e.add_stream(stream_config(rate, horizon));
   const auto s = e.add_stream(stream_config(rate, kSmallLatency));
   e.add_sink(sink);
-  std::vector<engine::ReplayStream> streams{{&e.input(h), signal, phonemes, 0.0, release},
-                                            {&e.input(s), signal, phonemes, 0.0, release}};
+  std::vector<engine::ReplayStream> streams{{&e.input(h), signal, phonemes, 0.0, release, {}},
+                                            {&e.input(s), signal, phonemes, 0.0, release, {}}};
   engine::ReplayConfig rc;
   rc.block_frames = kPeriod;
   engine::ReplayFeeder feeder(std::move(streams), rc);

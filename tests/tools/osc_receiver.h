@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "net/osc_reader.h"
-#include "net/publisher.h"
+#include "runtime/sinks/publisher.h"
 #include "runtime/rt/wall_clock.h"
 #include "net/udp_socket.h"
 

@@ -193,12 +193,12 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const rt::
   const auto expected_frames = static_cast<std::size_t>(s.streams * (s.seconds + 1.0) * s.fps) + 1024;
   LoopbackReceiver receiver(s.realtime ? std::chrono::microseconds{0} : kMaxModeReceiverPeriod, expected_frames);
   // The send path users ship (`jali stream --osc`, sink_options.cpp): destinations from the
-  // options, an OscPublisherSink (net::FrameSender on the sink thread); the bench only observes.
+  // options, an OscPublisherSink (sinks::FrameSender on the sink thread); the bench only observes.
   SendTiming timing(expected_frames);
   net::EncoderConfig common;
   common.fps = static_cast<float>(s.fps);
   common.latency_ms = static_cast<float>(s.latency_ms);
-  net::SenderConfig osc;
+  sinks::SenderConfig osc;
   osc.destinations = net::destinations_from_options({receiver.endpoint().to_string()}, {s.profile}, {}, common);
   osc.observer = &timing;
   auto sink = std::make_unique<sinks::OscPublisherSink>(std::move(osc));
@@ -326,7 +326,7 @@ BenchResult run_bench(const BenchSettings& s, const BenchMaterial& m, const rt::
   const engine::StreamStats total = engine.stats().total();
   r.frames = total.frames;
   r.deadline_misses = total.deadline_misses;
-  const net::PublisherStats sent = sink->stats();
+  const sinks::PublisherStats sent = sink->stats();
   r.datagrams_sent = sent.datagrams_sent;
   r.datagrams_received = receiver.datagrams();
   const std::uint64_t lost = r.datagrams_sent > r.datagrams_received ? r.datagrams_sent - r.datagrams_received : 0;

@@ -1,6 +1,6 @@
 #pragma once
 // SendTiming: what `jali bench` measures on the send path users ship (OscPublisherSink: the
-// engine's sink thread sending through net::FrameSender), as the sender's net::SendObserver.
+// engine's sink thread sending through sinks::FrameSender), as the sender's sinks::SendObserver.
 // Per frame, on the sink thread:
 //   engine latency   emit_ns - audio_arrival_ns   (worker: arrival to frame produced)
 //   send latency     sent_ns - audio_arrival_ns   (the system call that sent its last datagram
@@ -16,7 +16,7 @@
 #include <memory>
 #include <vector>
 
-#include "net/frame_sender.h"
+#include "runtime/sinks/frame_sender.h"
 #include "runtime/rt/latency_histogram.h"
 
 namespace jali::bench {
@@ -26,7 +26,7 @@ struct SentFrame {
   std::int64_t audio_arrival_ns = 0;
 };
 
-class SendTiming final : public net::SendObserver {
+class SendTiming final : public sinks::SendObserver {
  public:
   explicit SendTiming(std::size_t expected_frames) { sent_.reserve(expected_frames); }
 

@@ -4,7 +4,7 @@
 // over together in batches (DatagramBatch: non-blocking sendmmsg, one system call per batch
 // instead of one per datagram). The engine's OSC sink runs one on its sink thread, which
 // already keeps the network away from the workers (runtime/sinks/osc_publisher_sink.h);
-// net::Publisher runs one on a thread of its own for callers without one (`jali say`).
+// sinks::Publisher runs one on a thread of its own for callers without one (`jali say`).
 //
 // Time tags: a frame's presentation time is given as a steady_clock instant (what the engine
 // measures with); the sender converts it to the wall clock (system_clock) with an offset
@@ -22,16 +22,12 @@
 
 #include "coarticulation/vocabulary/frame.h"
 #include "net/datagram_batch.h"
+#include "net/destinations.h"
 #include "net/frame_encoder.h"
 #include "net/time_tag.h"
 #include "net/udp_socket.h"
 
-namespace jali::net {
-
-struct DestinationConfig {
-  Endpoint endpoint;
-  EncoderConfig encoder;
-};
+namespace jali::sinks {
 
 // A measurement hook (`jali bench`): told of every frame sent, on the sending thread, once the
 // system call that sent the frame's last datagram has returned. It runs on the send path: it
@@ -40,11 +36,11 @@ class SendObserver {
  public:
   virtual ~SendObserver() = default;
   // `tag`: the frame's bundles' time tag; `sent_ns`: steady_clock just after that system call.
-  virtual void on_sent(const Frame& frame, TimeTag tag, std::int64_t sent_ns) noexcept = 0;
+  virtual void on_sent(const Frame& frame, net::TimeTag tag, std::int64_t sent_ns) noexcept = 0;
 };
 
 struct SenderConfig {
-  std::vector<DestinationConfig> destinations;
+  std::vector<net::DestinationConfig> destinations;
   SendObserver* observer = nullptr;  // not owned; outlives the sender
 };
 
@@ -85,12 +81,12 @@ class FrameSender {
 
  private:
   struct Destination {
-    Endpoint endpoint;
-    FrameEncoder encoder;
-    DatagramBatch* batch;  // of the socket for its address family
+    net::Endpoint endpoint;
+    net::FrameEncoder encoder;
+    net::DatagramBatch* batch;  // of the socket for its address family
   };
   // The sink the encoders write into: gathers each datagram into its socket's batch.
-  struct Gatherer final : DatagramSink {
+  struct Gatherer final : net::DatagramSink {
     FrameSender* sender = nullptr;
     Destination* dest = nullptr;
     void on_datagram(std::span<const std::byte> datagram) noexcept override;
@@ -98,18 +94,18 @@ class FrameSender {
   void publish_counts() noexcept;
   void report_sent(std::size_t upto) noexcept;  // tells the observer of pending frames < upto
 
-  UdpSocket v4_, v6_;
-  DatagramBatch v4_batch_{v4_}, v6_batch_{v6_};
+  net::UdpSocket v4_, v6_;
+  net::DatagramBatch v4_batch_{v4_}, v6_batch_{v6_};
   std::vector<Destination> destinations_;
   SendObserver* observer_;
   std::int64_t steady_to_unix_ns_ = 0;
   Gatherer gatherer_;
-  SendCounts send_counts_;  // the sending thread's; published into the atomics below
+  net::SendCounts send_counts_;  // the sending thread's; published into the atomics below
   // Frames added since the last flush (kept only for an observer) and how many of them it has
   // been told of.
   struct Pending {
     Frame frame;
-    TimeTag tag;
+    net::TimeTag tag;
   };
   std::array<Pending, kMaxPending> pending_frames_;
   std::size_t pending_ = 0;
@@ -118,4 +114,4 @@ class FrameSender {
       send_errors_{0}, encode_errors_{0};
 };
 
-}  // namespace jali::net
+}  // namespace jali::sinks

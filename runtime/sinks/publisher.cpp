@@ -1,8 +1,8 @@
-#include "net/publisher.h"
+#include "runtime/sinks/publisher.h"
 
 #include "runtime/rt/spsc_ring.h"
 
-namespace jali::net {
+namespace jali::sinks {
 
 namespace {
 struct Item {
@@ -94,4 +94,4 @@ std::size_t Publisher::destinations() const noexcept { return impl_->sender.dest
 
 std::int64_t Publisher::to_unix_ns(std::int64_t steady_ns) const noexcept { return impl_->sender.to_unix_ns(steady_ns); }
 
-}  // namespace jali::net
+}  // namespace jali::sinks

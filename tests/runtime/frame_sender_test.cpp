@@ -5,13 +5,14 @@
 #include <vector>
 
 #include "net/destinations.h"
-#include "net/frame_sender.h"
+#include "runtime/sinks/frame_sender.h"
 #include "net/stream_monitor.h"
-#include "net_test_support.h"
+#include "net/net_test_support.h"
 #include "runtime/rt/wall_clock.h"
 
 using namespace jali;
 using namespace jali::net;
+using namespace jali::sinks;
 
 namespace {
 

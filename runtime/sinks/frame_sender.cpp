@@ -1,18 +1,18 @@
-#include "net/frame_sender.h"
+#include "runtime/sinks/frame_sender.h"
 
 #include <netinet/in.h>
 
 #include "runtime/rt/wall_clock.h"
 
-namespace jali::net {
+namespace jali::sinks {
 
 FrameSender::FrameSender(SenderConfig config) : observer_(config.observer) {
   destinations_.reserve(config.destinations.size());
   for (auto& d : config.destinations) {
     const bool v6 = d.endpoint.family() == AF_INET6;
-    UdpSocket& s = v6 ? v6_ : v4_;
-    if (!s.valid()) s = UdpSocket::for_sending(d.endpoint.family());
-    destinations_.push_back({d.endpoint, FrameEncoder(std::move(d.encoder)), v6 ? &v6_batch_ : &v4_batch_});
+    net::UdpSocket& s = v6 ? v6_ : v4_;
+    if (!s.valid()) s = net::UdpSocket::for_sending(d.endpoint.family());
+    destinations_.push_back({d.endpoint, net::FrameEncoder(std::move(d.encoder)), v6 ? &v6_batch_ : &v4_batch_});
   }
   steady_to_unix_ns_ = rt::unix_now_ns() - rt::steady_now_ns();
   gatherer_.sender = this;
@@ -31,7 +31,7 @@ void FrameSender::add(const Frame& frame, std::int64_t present_steady_ns) noexce
   if (pending_ == kMaxPending) flush();
   std::int64_t present = present_steady_ns != 0 ? present_steady_ns : frame.emit_ns;
   if (present == 0) present = rt::steady_now_ns();
-  const TimeTag tag = TimeTag::from_unix_ns(to_unix_ns(present));
+  const net::TimeTag tag = net::TimeTag::from_unix_ns(to_unix_ns(present));
   if (observer_ != nullptr) pending_frames_[pending_] = {frame, tag};
   for (auto& d : destinations_) {
     gatherer_.dest = &d;
@@ -73,4 +73,4 @@ PublisherStats FrameSender::stats() const noexcept {
           r(datagrams_dropped_), r(send_errors_), r(encode_errors_)};
 }
 
-}  // namespace jali::net
+}  // namespace jali::sinks

@@ -3,14 +3,15 @@
 #include <catch2/catch.hpp>
 
 #include "net/destinations.h"
-#include "net/publisher.h"
+#include "runtime/sinks/publisher.h"
 #include "runtime/rt/wall_clock.h"
 #include "net/stream_monitor.h"
-#include "net_test_support.h"
+#include "net/net_test_support.h"
 #include "coarticulation/vocabulary/input_error.h"
 
 using namespace jali;
 using namespace jali::net;
+using namespace jali::sinks;
 using namespace std::chrono_literals;
 
 namespace {

@@ -14,9 +14,9 @@
 #include <memory>
 #include <thread>
 
-#include "net/frame_sender.h"
+#include "runtime/sinks/frame_sender.h"
 
-namespace jali::net {
+namespace jali::sinks {
 
 struct PublisherConfig : SenderConfig {
   std::size_t queue_capacity = 512;  // frames (> 0); ~8.5 s at 60 fps for one stream
@@ -54,4 +54,4 @@ class Publisher {
   std::thread thread_;
 };
 
-}  // namespace jali::net
+}  // namespace jali::sinks
