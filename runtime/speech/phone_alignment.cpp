@@ -8,8 +8,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "analysis/resampler.h"
-
 namespace jali::speech {
 
 namespace {
@@ -46,23 +44,11 @@ struct AlignedSegment {
   int ef = 0;
 };
 
-std::vector<std::int16_t> to_pcm16k(const AudioClip& clip) {
-  StreamingResampler resampler(clip.sample_rate, PocketsphinxDecoder::kSampleRate);
-  std::vector<float> out;
-  out.reserve(static_cast<std::size_t>(clip.duration_seconds() * PocketsphinxDecoder::kSampleRate) + 16);
-  resampler.process(clip.samples, out);
-  resampler.finish(out);
-  std::vector<std::int16_t> pcm(out.size());
-  for (std::size_t i = 0; i < out.size(); ++i)
-    pcm[i] = static_cast<std::int16_t>(std::lround(std::clamp(out[i], -1.0f, 1.0f) * 32767.0f));
-  return pcm;
-}
-
 // One decoding attempt with beam `beam`. Returns false when the search did not end on the
 // grammar's final state (the segmentation does not spell the whole sequence).
-bool decode(const std::vector<std::int16_t>& pcm, const std::vector<FlatPhone>& flat,
-            std::size_t n_words, const AlignmentConfig& config, const std::string& beam,
-            std::vector<AlignedSegment>& segments) {
+bool decode(const std::vector<std::int16_t>& pcm, const std::vector<FlatPhone>& flat, std::size_t n_words,
+            const AlignmentConfig& config, const std::string& beam, std::vector<AlignedSegment>& segments,
+            AlignmentQuality& quality) {
   PocketsphinxDecoder decoder(config.model, DecoderSearch::Grammar,
                               {{"-fsgusefiller", "no"},
                                {"-beam", beam},
@@ -118,12 +104,16 @@ bool decode(const std::vector<std::int16_t>& pcm, const std::vector<FlatPhone>& 
 
   segments.clear();
   std::size_t next = 0;
+  double acoustic = 0.0;
   for (ps_seg_t* s = ps_seg_iter(ps); s != nullptr; s = ps_seg_next(s)) {
     const char* w = ps_seg_word(s);
     if (w == nullptr) continue;
     const std::string word(w);
     AlignedSegment seg;
     ps_seg_frames(s, &seg.sf, &seg.ef);
+    std::int32_t ascr = 0, lscr = 0, lback = 0;
+    ps_seg_prob(s, &ascr, &lscr, &lback);
+    acoustic += ascr;
     if (word == "(NULL)") continue;
     if (word == kSilenceWord || word == "<sil>" || word == "<s>" || word == "</s>") {
       seg.pause = true;
@@ -133,13 +123,21 @@ bool decode(const std::vector<std::int16_t>& pcm, const std::vector<FlatPhone>& 
     }
     segments.push_back(seg);
   }
+  quality.beam = beam;
+  quality.frames = ps_get_n_frames(ps);
+  // Search scores count units of the decoder's log base shifted up by SENSCR_SHIFT (10 bits);
+  // logmath_log_to_ln(lmath, 1) is one unit of the base in natural log.
+  constexpr double kSenoneScoreShift = 1 << 10;
+  quality.acoustic_score_per_frame =
+      quality.frames > 0 ? logmath_log_to_ln(lmath, 1) * kSenoneScoreShift * acoustic / quality.frames : 0.0;
   return next == flat.size();
 }
 
 }  // namespace
 
 AlignedSpeech align_phonemes(const AudioClip& clip, std::span<const AlignmentWord> words,
-                             const AlignmentConfig& config) {
+                             const AlignmentConfig& config, const ProgressCallback& progress,
+                             AlignmentQuality* quality) {
   std::vector<FlatPhone> flat;
   for (std::size_t w = 0; w < words.size(); ++w)
     for (const StressedPhoneme& p : words[w].phonemes)
@@ -149,11 +147,15 @@ AlignedSpeech align_phonemes(const AudioClip& clip, std::span<const AlignmentWor
     throw std::invalid_argument("transcript alignment: no audio to align");
   if (config.beams.empty()) throw std::invalid_argument("transcript alignment: no beam widths");
 
-  const std::vector<std::int16_t> pcm = to_pcm16k(clip);
+  const std::vector<std::int16_t> pcm = decoder_pcm(clip);
   std::vector<AlignedSegment> segments;
+  AlignmentQuality measured;
   bool ok = false;
-  for (const std::string& beam : config.beams)
-    if ((ok = decode(pcm, flat, words.size(), config, beam, segments))) break;
+  for (const std::string& beam : config.beams) {
+    if (progress) progress("aligning", -1.0);
+    if ((ok = decode(pcm, flat, words.size(), config, beam, segments, measured))) break;
+  }
+  if (quality != nullptr) *quality = measured;
   if (!ok)
     throw RecognizerError("transcript alignment: pocketsphinx did not reach the end of the " +
                           std::to_string(flat.size()) +
@@ -227,17 +229,18 @@ AlignedSpeech align_phonemes(const AudioClip& clip, std::span<const AlignmentWor
 }
 
 AlignedSpeech align_transcript(const AudioClip& clip, std::span<const PlannedWord> words,
-                               const AlignmentConfig& config) {
+                               const AlignmentConfig& config, const ProgressCallback& progress,
+                               AlignmentQuality* quality) {
   std::vector<AlignmentWord> aw;
   aw.reserve(words.size());
   for (const PlannedWord& w : words) aw.push_back(AlignmentWord{w.text, w.phonemes, w.destressed});
-  return align_phonemes(clip, aw, config);
+  return align_phonemes(clip, aw, config, progress, quality);
 }
 
 AlignedSpeech align_text(const AudioClip& clip, std::string_view text, const AlignmentConfig& config,
-                         const G2POptions& g2p) {
+                         const G2POptions& g2p, const ProgressCallback& progress, AlignmentQuality* quality) {
   const std::vector<PlannedWord> words = text_to_phonemes(text, g2p);
-  return align_transcript(clip, words, config);
+  return align_transcript(clip, words, config, progress, quality);
 }
 
 std::vector<AlignmentWord> alignment_words(const AlignedSpeech& speech) {

@@ -23,8 +23,9 @@
 #include <vector>
 
 #include "coarticulation/notation.h"
-#include "coarticulation/vocabulary/audio_clip.h"
 #include "coarticulation/vocabulary/aligned_speech.h"
+#include "coarticulation/vocabulary/audio_clip.h"
+#include "coarticulation/vocabulary/progress.h"
 #include "runtime/speech/espeak_g2p.h"
 #include "runtime/speech/pocketsphinx_decoder.h"
 
@@ -47,22 +48,36 @@ struct AlignmentConfig {
   bool centre_boundaries = true;
 };
 
+// How well the aligned sequence matched the audio, for a caller that wants to warn.
+struct AlignmentQuality {
+  std::string beam;  // the beam width that reached the end
+  int frames = 0;    // 10 ms frames decoded
+  // Mean acoustic score per frame of the aligned path, in natural log units relative to the
+  // best-scoring model state of each frame (pocketsphinx normalizes every frame to its best
+  // state): 0 is the best any path could do; the more negative, the worse the sequence fits.
+  double acoustic_score_per_frame = 0.0;
+};
+
 // The words with times: every phoneme gets [start, end); pauses found between words become
 // Silence events; the result covers 0 .. clip duration contiguously (AlignedSpeech
 // guarantees), words[i] spans its phonemes (a word without phonemes gets an empty interval at
 // its place), notation "arpabet".
+// Progress: stage "aligning" (no fraction: one search over the whole clip) before each beam.
 AlignedSpeech align_phonemes(const AudioClip& clip, std::span<const AlignmentWord> words,
-                             const AlignmentConfig& config = {});
+                             const AlignmentConfig& config = {}, const ProgressCallback& progress = {},
+                             AlignmentQuality* quality = nullptr);
 
 // The G2P result of tts's text_to_phonemes (runtime/speech/espeak_g2p.h) aligned to the clip.
 // Mnemonics espeak-ng spoke that have no phoneme of ours (PlannedWord::unmapped) are not in the
 // sequence; the CLI should report them.
 AlignedSpeech align_transcript(const AudioClip& clip, std::span<const PlannedWord> words,
-                               const AlignmentConfig& config = {});
+                               const AlignmentConfig& config = {}, const ProgressCallback& progress = {},
+                               AlignmentQuality* quality = nullptr);
 
 // Convenience: text -> text_to_phonemes -> align_transcript.
-AlignedSpeech align_text(const AudioClip& clip, std::string_view text,
-                         const AlignmentConfig& config = {}, const G2POptions& g2p = {});
+AlignedSpeech align_text(const AudioClip& clip, std::string_view text, const AlignmentConfig& config = {},
+                         const G2POptions& g2p = {}, const ProgressCallback& progress = {},
+                         AlignmentQuality* quality = nullptr);
 
 // The words of an aligned result as the input of align_phonemes (phonemes of each word in
 // order, pauses left out): re-aligning a TextGrid's own sequence.

@@ -3,10 +3,14 @@
 #include <pocketsphinx.h>
 #include <sphinxbase/err.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
+
+#include "analysis/resampler.h"
 
 namespace jali::speech {
 
@@ -41,6 +45,28 @@ double frame_boundary_seconds(int frame) {
   return frame * kFrameShiftSeconds + (kWindowSeconds - kFrameShiftSeconds) / 2.0;
 }
 
+PocketsphinxModel pocketsphinx_model_in(const std::string& dir) {
+  const std::string d = !dir.empty() && dir.back() == '/' ? dir.substr(0, dir.size() - 1) : dir;
+  PocketsphinxModel m;
+  m.acoustic_model = d + "/en-us";
+  m.phone_lm = d + "/en-us-phone.lm.bin";
+  m.word_lm = d + "/en-us.lm.bin";
+  m.dictionary = d + "/cmudict-en-us.dict";
+  return m;
+}
+
+std::vector<std::int16_t> decoder_pcm(const AudioClip& clip) {
+  StreamingResampler resampler(clip.sample_rate, PocketsphinxDecoder::kSampleRate);
+  std::vector<float> out;
+  out.reserve(static_cast<std::size_t>(clip.duration_seconds() * PocketsphinxDecoder::kSampleRate) + 16);
+  resampler.process(clip.samples, out);
+  resampler.finish(out);
+  std::vector<std::int16_t> pcm(out.size());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    pcm[i] = static_cast<std::int16_t>(std::lround(std::clamp(out[i], -1.0f, 1.0f) * 32767.0f));
+  return pcm;
+}
+
 PocketsphinxDecoder::PocketsphinxDecoder(const PocketsphinxModel& model, DecoderSearch search,
                                          const std::vector<std::pair<std::string, std::string>>& extra) {
   namespace fs = std::filesystem;
@@ -53,6 +79,10 @@ PocketsphinxDecoder::PocketsphinxDecoder(const PocketsphinxModel& model, Decoder
   for (const char* f : {"mdef", "means", "variances", "transition_matrices", "feat.params", "noisedict"})
     require_file(hmm / f, std::string("acoustic model file '") + f + "'");
   if (search == DecoderSearch::Allphone) require_file(model.phone_lm, "phone language model");
+  if (search == DecoderSearch::Words) {
+    require_file(model.word_lm, "word language model");
+    require_file(model.dictionary, "pronunciation dictionary");
+  }
 
   const bool logs = speech_library_logs_enabled();
   std::vector<std::string> args = {"jali",

@@ -1,8 +1,10 @@
 #pragma once
 // Owner of one pocketsphinx decoder (Debian pocketsphinx 0.8+5prealpha, C API), configured for
-// either search this project uses:
+// any search this project uses:
 //  - allphone: phone recognition with the shipped phone language model (live recognizer);
-//  - grammar: a finite-state grammar that the caller builds (transcript alignment).
+//  - grammar: a finite-state grammar that the caller builds (transcript alignment);
+//  - words: word recognition with the shipped word language model and dictionary, which the
+//    caller loads into the decoder (word_recognizer.h).
 // Construction checks the model files first so a missing or broken model gives one clear line
 // (RecognizerError) instead of pocketsphinx's log or its exit().
 //
@@ -12,10 +14,13 @@
 // stream, which is not safe while another decoder runs (see the .cpp).
 //
 // Thread: a decoder is used by one thread at a time; it allocates (never on a real-time thread).
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "coarticulation/vocabulary/audio_clip.h"
 
 struct ps_decoder_s;
 struct cmd_ln_s;
@@ -31,9 +36,19 @@ class RecognizerError : public std::runtime_error {
 struct PocketsphinxModel {
   std::string acoustic_model = "/usr/share/pocketsphinx/model/en-us/en-us";        // -hmm dir
   std::string phone_lm = "/usr/share/pocketsphinx/model/en-us/en-us-phone.lm.bin";  // allphone
+  std::string word_lm = "/usr/share/pocketsphinx/model/en-us/en-us.lm.bin";         // words
+  std::string dictionary = "/usr/share/pocketsphinx/model/en-us/cmudict-en-us.dict";  // words
 };
 
-enum class DecoderSearch { Allphone, Grammar };
+// The four files as Debian's pocketsphinx-en-us lays them out under `dir` (default
+// /usr/share/pocketsphinx/model/en-us): en-us/ (acoustic model), en-us-phone.lm.bin,
+// en-us.lm.bin, cmudict-en-us.dict.
+PocketsphinxModel pocketsphinx_model_in(const std::string& dir);
+
+// Allphone: the decoder runs the phone loop. Grammar and Words: the decoder starts with an
+// empty dictionary and no search; the caller adds words and sets one. Words also checks that
+// word_lm and dictionary exist.
+enum class DecoderSearch { Allphone, Grammar, Words };
 
 class PocketsphinxDecoder {
  public:
@@ -67,5 +82,8 @@ bool speech_library_logs_enabled();
 // 10 f + 7.8 ms, not at 10 f (the start of frame f's window, which makes every boundary ~8 ms
 // early: docs/recognition.md has the measurement).
 double frame_boundary_seconds(int frame);
+
+// The clip as the decoder's input: resampled to kSampleRate, 16-bit (clipped at full scale).
+std::vector<std::int16_t> decoder_pcm(const AudioClip& clip);
 
 }  // namespace jali::speech
