@@ -1,7 +1,8 @@
-// `jali render AUDIO --phonemes FILE`: the offline path. Reads the audio and the aligned
-// phonemes, runs the same VoicePipeline the streaming engine runs (fed the whole file), and
-// writes sparse animator-editable curves (JSON, Maya MEL) or per-frame values (CSV, TSV);
-// docs/render.md describes each format.
+// `jali render AUDIO [--phonemes FILE | --transcript FILE | --text "..."]`: the offline path.
+// Reads the audio, gets aligned phonemes (tools/render_speech.h: from a file, from a transcript,
+// or recognized in the audio when neither is given), runs the same VoicePipeline the streaming
+// engine runs (fed the whole file), and writes sparse animator-editable curves (JSON, Maya MEL)
+// or per-frame values (CSV, TSV); docs/render.md describes each format.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -14,10 +15,9 @@
 #include "runtime/formats/mel_exporter.h"
 #include "runtime/formats/output_file.h"
 #include "runtime/pipeline/offline_render.h"
-#include "runtime/formats/phoneme_file.h"
-#include "runtime/formats/text_decoding.h"
-#include "runtime/speech/phone_alignment.h"
 #include "tools/command.h"
+#include "tools/progress_line.h"
+#include "tools/render_speech.h"
 
 namespace {
 
@@ -89,20 +89,31 @@ std::string format_render(const std::string& format, const jali::RenderResult& r
 
 int run_render(int argc, char** argv) {
   CLI::App app{"Render aligned speech to JALI viseme curves (offline)", "jali render"};
-  std::string audio_path, phoneme_path, transcript_path, text, out_path, format = "json", stats = "global";
+  std::string audio_path, phoneme_path, transcript_path, text, speech_model, recognizer, out_path,
+      format = "json", stats = "global";
   jali::RenderOptions options;
   bool with_frames = false, summary = false, audit = false, constant_jali = false;
   std::optional<float> ja, li;
   jali::MelOptions mel;
   app.add_option("AUDIO", audio_path, "speech audio file (WAV, FLAC, ...; read with libsndfile)")->required();
-  auto* phonemes_opt =
-      app.add_option("--phonemes", phoneme_path, "aligned phonemes: Praat TextGrid (MFA) or JSON lines");
+  auto* phonemes_opt = app.add_option("--phonemes", phoneme_path,
+                                      "aligned phonemes: Praat TextGrid (MFA) or JSON lines (with no phoneme "
+                                      "source, the words are recognized from the audio)");
   auto* transcript_opt = app.add_option(
       "--transcript", transcript_path,
       "a text file with what is said: phonemes from espeak-ng, aligned to the audio by pocketsphinx");
   auto* text_opt = app.add_option("--text", text, "the same, with the text on the command line");
   phonemes_opt->excludes(transcript_opt)->excludes(text_opt);
   transcript_opt->excludes(text_opt);
+  app.add_option("--speech-model", speech_model,
+                 "pocketsphinx model directory for --transcript / --text / recognition (default: Debian's "
+                 "pocketsphinx-en-us, /usr/share/pocketsphinx/model/en-us)")
+      ->excludes(phonemes_opt);
+  app.add_option("--recognizer", recognizer,
+                 "audio only: recognition settings, key=value,... (docs/recognition.md, \"Audio only\")")
+      ->excludes(phonemes_opt)
+      ->excludes(transcript_opt)
+      ->excludes(text_opt);
   app.add_option("--fps", options.fps, "frames per second of per-frame output")->check(CLI::Range(1.0, 1000.0));
   app.add_option("--format", format, "output format: json (curves), csv / tsv (per frame), mel (Maya)")
       ->check(CLI::IsMember({"json", "csv", "tsv", "mel"}));
@@ -123,23 +134,18 @@ int run_render(int argc, char** argv) {
     return app.exit(e);
   }
 
+  jali::cli::ProgressLine progress("jali render");
   const jali::AudioClip clip = jali::read_audio_file(audio_path);
-  if (phoneme_path.empty() && transcript_path.empty() && text.empty())
-    throw std::invalid_argument("say where the phonemes come from: --phonemes FILE, --transcript FILE or --text \"...\"");
-  jali::AlignedSpeech speech;
-  if (!phoneme_path.empty()) {
-    speech = jali::read_phoneme_file(phoneme_path);
-  } else {
-    if (!transcript_path.empty())
-      text = jali::decode_text(jali::read_file_bytes(transcript_path), transcript_path).utf8;
-    speech = jali::speech::align_text(clip, text);
-  }
+  const jali::AlignedSpeech speech = jali::cli::render_speech(
+      clip, {phoneme_path, transcript_path, text, speech_model, recognizer}, progress);
   options.ja_override = ja;
   options.li_override = li;
   options.audio_driven_jali = !constant_jali;
   options.stats = stats == "running" ? jali::StatsMode::Running : jali::StatsMode::Global;
   options.audit = audit;
+  progress.update("rendering", -1.0);
   const jali::RenderResult result = jali::render_aligned_speech(clip, speech, options);
+  progress.clear();
   // Broken audio is worth a warning whatever was asked for (the frames there are silence).
   if (result.counters.nonfinite_samples > 0)
     std::fprintf(stderr, "jali render: warning: %s: %llu NaN/Inf audio samples analysed as silence\n",

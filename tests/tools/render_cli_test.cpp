@@ -185,9 +185,6 @@ TEST_CASE("render --transcript / --text: espeak-ng phonemes aligned by pocketsph
   REQUIRE(t.exit_code == 0);
   CHECK(std::count(t.out.begin(), t.out.end(), '\n') == 1 + static_cast<long>(std::ceil(1.849252 * 60)));
 
-  const auto none = run_jali("render " + base + ".wav");
-  CHECK(none.exit_code != 0);
-  CHECK(none.err.find("--phonemes FILE, --transcript FILE or --text") != std::string::npos);
   const auto both = run_jali("render " + base + ".wav --phonemes " + base + ".TextGrid --text hi");
   CHECK(both.exit_code != 0);
 }
