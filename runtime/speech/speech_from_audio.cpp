@@ -246,6 +246,7 @@ void append(AlignedSpeech& s, Phoneme p, double start, double end) {
   e.phoneme = p;
   e.start = MediaTime{start};
   e.end = MediaTime{end};
+  e.stress_known = false;  // allphone knows no lexical stress
   s.phonemes.push_back(e);
 }
 
@@ -310,6 +311,8 @@ SpeechFromAudio speech_from_audio(const AudioClip& clip, const AudioOnlyConfig& 
   } catch (const RecognizerError&) {
     out.speech = segment_evenly(kept, words, duration);
   }
+  if (!config.espeak_stress)
+    for (PhonemeEvent& e : out.speech.phonemes) e.stress_known = false;
 
   // Step 4: the spans the phones should fill, in time order (adjacent ones merged).
   std::vector<Span> spans;

@@ -65,7 +65,8 @@ SpeechFromAudio speech_from_audio(const AudioClip& clip, const AudioOnlyConfig& 
                                   const ProgressCallback& progress = {});
 
 // The allphone decode of a whole clip as one utterance (batch cepstral mean): events
-// contiguous from 0 to the clip's end, notation "arpabet", no words, no stress. If
+// contiguous from 0 to the clip's end, notation "arpabet", no words, stress unknown
+// (stress_known false, as the live recognizer's). If
 // `score_per_frame` is given, it gets the path's mean acoustic score per frame (natural log,
 // as AlignmentQuality::acoustic_score_per_frame): what the best free phone sequence scores.
 AlignedSpeech recognize_phones_offline(const AudioClip& clip, const PocketsphinxModel& model = {},

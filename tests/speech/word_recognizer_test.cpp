@@ -128,6 +128,7 @@ TEST_CASE("speech from audio: the allphone source alone", "[speech][words]") {
   require_contiguous(r.speech, clip.duration_seconds());
   CHECK(r.speech.words.empty());
   CHECK(r.words.empty());
+  for (const auto& e : r.speech.phonemes) CHECK_FALSE(e.stress_known);  // allphone knows no stress
   double score = 0.0;
   const AlignedSpeech again = recognize_phones_offline(clip, {}, &score);
   CHECK(again.phonemes.size() == r.speech.phonemes.size());
