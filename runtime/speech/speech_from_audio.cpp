@@ -3,6 +3,7 @@
 #include <pocketsphinx.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <set>
 #include <stdexcept>
 
@@ -201,12 +202,15 @@ struct PhoneSegment {
 };
 
 // The allphone decode of `pcm` as one utterance (batch cepstral mean): the live recognizer's
-// settings (pocketsphinx_recognizer.cpp) with the whole input's mean, as alignment has it.
+// settings (pocketsphinx_recognizer.cpp) but the language weight, with the whole input's mean,
+// as alignment has it.
 std::vector<PhoneSegment> decode_phones(const std::vector<std::int16_t>& pcm, const PocketsphinxModel& model,
-                                        double* score_per_frame) {
+                                        double language_weight, double* score_per_frame) {
+  char lw[32];
+  std::snprintf(lw, sizeof lw, "%g", language_weight);
   PocketsphinxDecoder decoder(
       model, DecoderSearch::Allphone,
-      {{"-allphone_ci", "yes"}, {"-lw", "2.0"}, {"-beam", "1e-20"}, {"-pbeam", "1e-20"}});
+      {{"-allphone_ci", "yes"}, {"-lw", lw}, {"-beam", "1e-20"}, {"-pbeam", "1e-20"}});
   ps_decoder_t* ps = decoder.get();
   if (ps_start_utt(ps) < 0) throw RecognizerError("phone recognizer: could not start the search");
   ps_process_raw(ps, pcm.data(), pcm.size(), FALSE, TRUE);
@@ -253,13 +257,13 @@ void append(AlignedSpeech& s, Phoneme p, double start, double end) {
 }  // namespace
 
 AlignedSpeech recognize_phones_offline(const AudioClip& clip, const PocketsphinxModel& model,
-                                       double* score_per_frame) {
+                                       double language_weight, double* score_per_frame) {
   const double duration = clip.duration_seconds();
   AlignedSpeech out;
   out.notation = "arpabet";
   out.duration = MediaTime{duration};
   double t = 0.0;
-  for (const PhoneSegment& seg : decode_phones(decoder_pcm(clip), model, score_per_frame)) {
+  for (const PhoneSegment& seg : decode_phones(decoder_pcm(clip), model, language_weight, score_per_frame)) {
     const double end = std::min(frame_boundary_seconds(seg.last_frame + 1), duration);
     if (!(end > t)) continue;
     append(out, seg.phoneme, t, end);
@@ -278,7 +282,7 @@ SpeechFromAudio speech_from_audio(const AudioClip& clip, const AudioOnlyConfig& 
   };
   if (config.source == AudioOnlySource::Phones) {
     stage("recognizing phones", -1.0);
-    out.speech = recognize_phones_offline(clip, config.words.model);
+    out.speech = recognize_phones_offline(clip, config.words.model, config.phone_language_weight);
     return out;
   }
   stage("loading the speech models", -1.0);
@@ -293,7 +297,7 @@ SpeechFromAudio speech_from_audio(const AudioClip& clip, const AudioOnlyConfig& 
     // Nothing recognized: the phones if the audio sounds at all, else silence throughout.
     if (config.fill_gaps && levels.sounding_seconds(0.0, duration) >= config.min_gap_sound_seconds) {
       stage("recognizing phones", -1.0);
-      out.speech = recognize_phones_offline(clip, config.words.model);
+      out.speech = recognize_phones_offline(clip, config.words.model, config.phone_language_weight);
       out.filled_gaps = 1;
     } else {
       out.speech.notation = "arpabet";
@@ -337,7 +341,8 @@ SpeechFromAudio speech_from_audio(const AudioClip& clip, const AudioOnlyConfig& 
   }
   if (spans.empty()) return out;
   stage("recognizing phones", -1.0);
-  out.speech = splice(out.speech, spans, recognize_phones_offline(clip, config.words.model));
+  out.speech = splice(out.speech, spans,
+                      recognize_phones_offline(clip, config.words.model, config.phone_language_weight));
   return out;
 }
 
@@ -345,7 +350,7 @@ AudioOnlyConfig parse_audio_only_settings(std::string_view settings, AudioOnlyCo
   auto fail = [](std::string_view what) {
     throw std::invalid_argument("recognizer settings: " + std::string(what) +
                                 " (keys: source, vocabulary, lw, beam, word-beam, phone-beam, max-hmms, "
-                                "flat-pass, lattice, min-posterior, fill-gaps)");
+                                "flat-pass, lattice, min-posterior, fill-gaps, phone-lw)");
   };
   auto number = [&](std::string_view key, const std::string& v) {
     std::size_t used = 0;
@@ -396,6 +401,8 @@ AudioOnlyConfig parse_audio_only_settings(std::string_view settings, AudioOnlyCo
       c.min_posterior = number(key, v);
     } else if (key == "fill-gaps") {
       c.fill_gaps = yes_no(key, v);
+    } else if (key == "phone-lw") {
+      c.phone_language_weight = number(key, v);
     } else {
       fail("unknown key '" + std::string(key) + "'");
     }

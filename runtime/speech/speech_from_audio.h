@@ -43,6 +43,9 @@ struct AudioOnlyConfig {
   bool fill_gaps = true;               // step 4 for speech between words that the search left empty
   double min_gap_seconds = 0.3;        // ... when the gap is at least this long
   double min_gap_sound_seconds = 0.1;  // ... and has this much sound (speech_fit.h's AudioLevels)
+  // -lw of the allphone decode (steps 4, and source Phones): lower than the live recognizer's
+  // 2.0, which was chosen for its phone error rate; offline, 0.7 gives the better visemes.
+  double phone_language_weight = 0.7;
 };
 
 struct SpeechFromAudio {
@@ -55,7 +58,8 @@ struct SpeechFromAudio {
 
 // The settings of `jali render --recognizer`: comma-separated key=value pairs over `base`.
 // Keys: source (words | phones), vocabulary (words, 0 = all), lw, beam, word-beam, phone-beam,
-// max-hmms, flat-pass (yes | no), lattice (yes | no), min-posterior, fill-gaps (yes | no).
+// max-hmms, flat-pass (yes | no), lattice (yes | no), min-posterior, fill-gaps (yes | no),
+// phone-lw (the allphone decode's language weight).
 // Throws std::invalid_argument naming an unknown key or a bad value.
 AudioOnlyConfig parse_audio_only_settings(std::string_view settings, AudioOnlyConfig base = {});
 
@@ -64,12 +68,13 @@ AudioOnlyConfig parse_audio_only_settings(std::string_view settings, AudioOnlyCo
 SpeechFromAudio speech_from_audio(const AudioClip& clip, const AudioOnlyConfig& config = {},
                                   const ProgressCallback& progress = {});
 
-// The allphone decode of a whole clip as one utterance (batch cepstral mean): events
-// contiguous from 0 to the clip's end, notation "arpabet", no words, stress unknown
-// (stress_known false, as the live recognizer's). If
-// `score_per_frame` is given, it gets the path's mean acoustic score per frame (natural log,
-// as AlignmentQuality::acoustic_score_per_frame): what the best free phone sequence scores.
+// The allphone decode of a whole clip as one utterance (batch cepstral mean; otherwise the
+// live recognizer's settings, language weight `language_weight`): events contiguous from 0 to
+// the clip's end, notation "arpabet", no words, stress unknown (stress_known false, as the
+// live recognizer's). If `score_per_frame` is given, it gets the path's mean acoustic score per
+// frame (natural log, as AlignmentQuality::acoustic_score_per_frame): what the best free phone
+// sequence scores.
 AlignedSpeech recognize_phones_offline(const AudioClip& clip, const PocketsphinxModel& model = {},
-                                       double* score_per_frame = nullptr);
+                                       double language_weight = 2.0, double* score_per_frame = nullptr);
 
 }  // namespace jali::speech

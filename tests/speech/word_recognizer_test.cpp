@@ -130,7 +130,7 @@ TEST_CASE("speech from audio: the allphone source alone", "[speech][words]") {
   CHECK(r.words.empty());
   for (const auto& e : r.speech.phonemes) CHECK_FALSE(e.stress_known);  // allphone knows no stress
   double score = 0.0;
-  const AlignedSpeech again = recognize_phones_offline(clip, {}, &score);
+  const AlignedSpeech again = recognize_phones_offline(clip, {}, config.phone_language_weight, &score);
   CHECK(again.phonemes.size() == r.speech.phonemes.size());
   CHECK(score < 0.0);
 }
