@@ -53,12 +53,14 @@ void read_segments(ps_decoder_t* ps, std::vector<Segment>& out) {
 
 // Phone-recognition settings of the CMUSphinx tutorial "Phoneme Recognition (caveat emptor)"
 // (cmusphinx.github.io/wiki/phonemerecognition: -allphone ... -backtrace yes -beam 1e-20
-// -pbeam 1e-20 -lw 2.0), with context-independent phone HMMs (-allphone_ci yes): on the dev
-// corpus the final paths have a phone error rate of 52.6 % against 54.5 % for the defaults
-// (context-dependent, -lw 6.5) at about 1/40 of the CPU time (docs/recognition.md). Live
-// cepstral mean: the stream has no end to average over.
+// -pbeam 1e-20), with context-independent phone HMMs (-allphone_ci yes), about 1/40 of the CPU
+// time of context-dependent ones. Language weight 1.0 instead of the tutorial's 2.0: a weaker
+// phone language model lets the path follow the sound sooner, which is what a face streamed at a
+// short look-ahead shows (mouth classes at phone midpoints, docs/recognition.md "Recognizer
+// settings": better at 60 and 90 ms on the dev corpus and on two held-out sets). Live cepstral
+// mean: the stream has no end to average over.
 std::vector<std::pair<std::string, std::string>> allphone_options() {
-  return {{"-allphone_ci", "yes"}, {"-lw", "2.0"}, {"-beam", "1e-20"}, {"-pbeam", "1e-20"}, {"-cmn", "live"}};
+  return {{"-allphone_ci", "yes"}, {"-lw", "1.0"}, {"-beam", "1e-20"}, {"-pbeam", "1e-20"}, {"-cmn", "live"}};
 }
 
 struct PhoneRecognizer::Impl {

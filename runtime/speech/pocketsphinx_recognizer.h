@@ -40,9 +40,9 @@
 namespace jali::speech {
 
 // The look-ahead `jali stream` and `jali live` default to with recognized phonemes and their
-// tentative sets: on held-out speech (71 files, Rhubarb mouth classes at phone midpoints) the
-// mouth is right 45 % of the time at 60 ms, 50.5 % at 90 and 120 ms, 49 % at 160 ms and 48 % at
-// 275 ms; 90 ms is the shortest at the best (docs/recognition.md).
+// tentative sets: on held-out speech (Rhubarb mouth classes at phone midpoints) the bilabials
+// are best at 90 ms and the classes within a point of their best; at 60 ms both are lower
+// (docs/recognition.md, "Tentative phonemes").
 inline constexpr double kRecognizedLookAheadMs = 90.0;
 
 struct RecognizerConfig {
