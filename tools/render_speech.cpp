@@ -44,7 +44,8 @@ AlignedSpeech render_speech(const AudioClip& clip, const RenderSpeechSource& sou
   double free_score = 0.0;
   if (quality) {
     progress.update("checking the transcript against the audio", -1.0);
-    // The live recognizer's language weight: the thresholds of transcript_fit.h were measured with it.
+    // The free phone loop at -lw 2.0 (the lowest phone error rate): the thresholds of
+    // transcript_fit.h were measured with it.
     speech::recognize_phones_offline(clip, model, 2.0, &free_score);
   }
   progress.clear();

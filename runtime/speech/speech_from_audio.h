@@ -43,8 +43,8 @@ struct AudioOnlyConfig {
   bool fill_gaps = true;               // step 4 for speech between words that the search left empty
   double min_gap_seconds = 0.3;        // ... when the gap is at least this long
   double min_gap_sound_seconds = 0.1;  // ... and has this much sound (speech_fit.h's AudioLevels)
-  // -lw of the allphone decode (steps 4, and source Phones): lower than the live recognizer's
-  // 2.0, which was chosen for its phone error rate; offline, 0.7 gives the better visemes.
+  // -lw of the allphone decode (steps 4, and source Phones): 0.7 gave better visemes than 2.0
+  // (the lowest phone error rate) on the held-out speech (docs/recognition.md, "Audio only").
   double phone_language_weight = 0.7;
 };
 
