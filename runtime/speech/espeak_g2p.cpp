@@ -97,6 +97,16 @@ std::size_t find_invalid_utf8(std::string_view text) noexcept {
   return std::string_view::npos;
 }
 
+void check_espeak_text(std::string_view text, std::size_t max_bytes, const std::string& source_name) {
+  if (text.size() > max_bytes)
+    throw InputError::at(source_name, 0,
+                         "text of " + std::to_string(text.size()) + " bytes is longer than the " +
+                             std::to_string(max_bytes) + "-byte limit");
+  if (const auto bad = find_invalid_utf8(text); bad != std::string_view::npos)
+    throw InputError::at(source_name, 0,
+                         "byte " + std::to_string(bad) + ": invalid UTF-8 sequence (expected UTF-8 text)");
+}
+
 void append_espeak_phonemes(std::string_view phoneme_string, std::string_view separator,
                             PlannedWord& word) {
   auto add_mnemonic = [&](std::string_view m) {
@@ -180,13 +190,7 @@ PlannedWord translate_word(EspeakSession&, std::string_view word, std::size_t of
 }
 
 std::vector<PlannedWord> text_to_phonemes(std::string_view text, const G2POptions& options) {
-  if (text.size() > options.max_text_bytes)
-    throw InputError::at(options.source_name, 0,
-                         "text of " + std::to_string(text.size()) + " bytes is longer than the " +
-                             std::to_string(options.max_text_bytes) + "-byte limit");
-  if (const auto bad = find_invalid_utf8(text); bad != std::string_view::npos)
-    throw InputError::at(options.source_name, 0,
-                         "byte " + std::to_string(bad) + ": invalid UTF-8 sequence (expected UTF-8 text)");
+  check_espeak_text(text, options.max_text_bytes, options.source_name);
 
   std::vector<TextSpan> spans = split_words(text);
   std::vector<PlannedWord> out;

@@ -72,4 +72,8 @@ PlannedWord translate_word(EspeakSession& session, std::string_view word, std::s
 // offset of the first invalid sequence, or std::string_view::npos when valid.
 std::size_t find_invalid_utf8(std::string_view text) noexcept;
 
+// The checks every espeak-ng input passes first: at most max_bytes, valid UTF-8. Throws
+// InputError at `source_name`, offset 0, naming the limit or the first invalid byte.
+void check_espeak_text(std::string_view text, std::size_t max_bytes, const std::string& source_name);
+
 }  // namespace jali

@@ -98,13 +98,7 @@ std::vector<TraceItem> parse_trace(std::string_view trace) {
 bool is_pause_mnemonic(std::string_view m) { return !m.empty() && m.front() == '_'; }
 
 void check_options(std::string_view text, const SynthOptions& options) {
-  if (text.size() > options.max_text_bytes)
-    throw InputError::at(options.source_name, 0,
-                         "text of " + std::to_string(text.size()) + " bytes is longer than the " +
-                             std::to_string(options.max_text_bytes) + "-byte limit");
-  if (const auto bad = find_invalid_utf8(text); bad != std::string_view::npos)
-    throw InputError::at(options.source_name, 0,
-                         "byte " + std::to_string(bad) + ": invalid UTF-8 sequence (expected UTF-8 text)");
+  check_espeak_text(text, options.max_text_bytes, options.source_name);
   check_range(options, "speaking rate (words per minute)", options.rate_wpm, espeakRATE_MINIMUM,
               espeakRATE_MAXIMUM);
   check_range(options, "pitch", options.pitch, 0, 100);
