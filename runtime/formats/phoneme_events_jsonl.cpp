@@ -165,6 +165,16 @@ std::string read_event(const json& j, PhonemeEventLine& out) {
     }
   }
 
+  // "stress_known": false says the source did not know the lexical stress (a recognizer): the
+  // label's digit is then only a spelling, and the JA/LI estimator measures the vowel.
+  bool stress_known = true;
+  if (const json* k = field(j, "stress_known"); k && !k->is_null()) {
+    if (!k->is_boolean()) return expected_field("stress_known", "true or false", *k);
+    stress_known = k->get<bool>();
+    if (!stress_known && field(j, "stress"))
+      return "field \"stress_known\": false contradicts the stated \"stress\" (leave one out)";
+  }
+
   const bool destressed = !pause && (out.destressed ? *out.destressed
                                                     : (!out.word.empty() &&
                                                        is_function_word(word_key(out.word))));
@@ -178,6 +188,7 @@ std::string read_event(const json& j, PhonemeEventLine& out) {
     e.start = i == 0 ? start : inner;
     e.end = i + 1 == spelling.count ? end : inner;
     e.destressed_word = destressed;
+    e.stress_known = stress_known;
   }
   out.count = spelling.count;
   out.is_event = true;

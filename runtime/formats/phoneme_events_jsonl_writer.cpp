@@ -41,8 +41,9 @@ std::string recognized_events_to_jsonl(std::span<const PhonemeEvent> events,
   for (std::size_t i = 0; i < events.size(); ++i) {
     const PhonemeEvent& e = events[i];
     const std::string label = to_arpabet(StressedPhoneme{e.phoneme, e.stress});
-    std::snprintf(line, sizeof line, "{\"phoneme\":\"%s\",\"start\":%.6f,\"end\":%.6f,\"available\":%.6f}\n",
-                  label.c_str(), e.start.seconds, e.end.seconds, available_seconds[i]);
+    std::snprintf(line, sizeof line, "{\"phoneme\":\"%s\",\"start\":%.6f,\"end\":%.6f,\"available\":%.6f%s}\n",
+                  label.c_str(), e.start.seconds, e.end.seconds, available_seconds[i],
+                  e.stress_known ? "" : ",\"stress_known\":false");
     out += line;
   }
   return out;

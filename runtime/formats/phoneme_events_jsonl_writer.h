@@ -21,8 +21,9 @@ std::string phoneme_events_to_jsonl(const AlignedSpeech& speech, std::string_vie
 
 // Recognized events: one line per event, its ARPAbet label with stress ("AH1"; pauses "sil"),
 // start and end, and "available" = `available_seconds[i]`, the media time the recognizer had it
-// (one per event); times to the microsecond, no words.
-//   {"phoneme":"AA0","start":0.037812,"end":0.187812,"available":0.313469}
+// (one per event); "stress_known":false on events whose stress the source did not know; times to
+// the microsecond, no words.
+//   {"phoneme":"AA0","start":0.037812,"end":0.187812,"available":0.313469,"stress_known":false}
 // Throws std::invalid_argument unless there is one available time per event.
 std::string recognized_events_to_jsonl(std::span<const PhonemeEvent> events,
                                        std::span<const double> available_seconds);

@@ -98,6 +98,17 @@ TEST_CASE("stress and destressed fields, notations", "[sources][jsonl]") {
   CHECK(l.events[1].start == l.events[0].end);
   CHECK(l.events[1].end.seconds == 2.0);
 
+  // "stress_known": false (a recognizer's events): the digit only spells the vowel.
+  REQUIRE(parse_phoneme_event_line(R"({"phoneme":"AH0","start":0,"end":0.1,"stress_known":false})", l).empty());
+  CHECK(l.events[0].phoneme == Phoneme::AX);
+  CHECK_FALSE(l.events[0].stress_known);
+  REQUIRE(parse_phoneme_event_line(R"({"phoneme":"AH0","start":0,"end":0.1})", l).empty());
+  CHECK(l.events[0].stress_known);
+  CHECK_THAT(parse_phoneme_event_line(R"({"phoneme":"AH","start":0,"end":0.1,"stress":0,"stress_known":false})", l),
+             Catch::Contains("contradicts the stated \"stress\""));
+  CHECK_THAT(parse_phoneme_event_line(R"({"phoneme":"AH0","start":0,"end":0.1,"stress_known":"no"})", l),
+             Catch::Contains("stress_known"));
+
   // Pauses in every notation; Apple's breath stays breath.
   REQUIRE(parse_phoneme_event_line(R"({"phoneme":"sp","start":0,"end":0.1})", l).empty());
   CHECK(l.events[0].phoneme == Phoneme::Silence);

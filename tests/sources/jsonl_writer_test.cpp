@@ -98,6 +98,15 @@ TEST_CASE("recognized_events_to_jsonl reads back to the microsecond, with its av
     written_available.push_back(std::stod(text.substr(at)));
   }
   CHECK(recognized_events_to_jsonl(back.phonemes, written_available) == text);
+  CHECK(text.find("stress_known") == std::string::npos);  // aligned events: stress known
+
+  // A recognizer's events (stress unknown) say so, and read back the same.
+  std::vector<PhonemeEvent> recognized = aligned.phonemes;
+  for (PhonemeEvent& e : recognized) e.stress_known = false;
+  const std::string rec_text = recognized_events_to_jsonl(recognized, available);
+  const AlignedSpeech rec_back = through_file(rec_text, "recognized-unknown.jsonl");
+  REQUIRE(rec_back.phonemes.size() == recognized.size());
+  for (const PhonemeEvent& e : rec_back.phonemes) CHECK_FALSE(e.stress_known);
   CHECK_THROWS_AS(recognized_events_to_jsonl(aligned.phonemes, std::vector<double>(1, 0.0)),
                   std::invalid_argument);
 }

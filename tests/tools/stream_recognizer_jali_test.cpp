@@ -102,3 +102,24 @@ TEST_CASE(
   check_louder_part(wav.string(), split, dir);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("jali stream --phonemes-out keeps 'stress unknown': read back, JA/LI still follow the voice",
+          "[stream][recognizer][jali][phonemes-out]") {
+  const auto dir = jali::test::temp_dir("stream-rec-jali-file");
+  const std::string wav = std::string(JALI_TEST_DATA) + "/jali_quiet_loud/quiet_then_loud.wav";
+  const auto events = dir / "events.jsonl", live = dir / "live.csv", again = dir / "again.csv";
+  const auto r1 = run_jali("stream '" + wav + "' --csv '" + live.string() + "' --phonemes-out '" + events.string() + "'");
+  REQUIRE(r1.exit_code == 0);
+  const std::string lines = jali::test::slurp(events);
+  CHECK(lines.find("\"stress_known\":false") != std::string::npos);
+  // The file read back as the phoneme source: the same JA/LI rise as with the recognizer itself.
+  const auto r2 = run_jali("stream '" + wav + "' --phonemes '" + events.string() + "' --csv '" + again.string() + "'");
+  INFO(r2.err);
+  REQUIRE(r2.exit_code == 0);
+  const auto [quiet, loud] = halves(jali::test::slurp(again), 4.228027);
+  std::printf("quiet_then_loud.wav, recognized events read back: quiet JA %.3f LI %.3f, loud JA %.3f LI %.3f\n",
+              quiet.ja, quiet.li, loud.ja, loud.li);
+  CHECK(loud.ja - quiet.ja >= 0.1);
+  CHECK(loud.li - quiet.li >= 0.1);
+  std::filesystem::remove_all(dir);
+}
