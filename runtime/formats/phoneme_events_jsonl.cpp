@@ -312,7 +312,7 @@ AlignedSpeech parse_phoneme_events_jsonl(std::string_view text, const std::strin
     for (int i = 0; i < parsed.count; ++i)
       s.items[static_cast<std::size_t>(i)] = {parsed.events[static_cast<std::size_t>(i)].phoneme,
                                               parsed.events[static_cast<std::size_t>(i)].stress};
-    timeline.add_spelling(s, first.start, final.end, word);
+    timeline.add_spelling(s, first.start, final.end, word, first.stress_known);
     if (parsed.word_first || parsed.word_last)
       stated.push_back({timeline.size() - static_cast<std::size_t>(parsed.count), parsed.count,
                         parsed.word_first, parsed.word_last, line_number});

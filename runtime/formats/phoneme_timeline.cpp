@@ -29,22 +29,23 @@ void PhonemeTimeline::add_pause(Phoneme p, MediaTime start, MediaTime end) {
 }
 
 void PhonemeTimeline::add_spelling(const PhonemeSpelling& s, MediaTime start, MediaTime end,
-                                   std::uint32_t word) {
+                                   std::uint32_t word, bool stress_known) {
   fill_to(start);
   if (s.count == 1) {
-    add(s.items[0].phoneme, s.items[0].stress, start, end, word);
+    add(s.items[0].phoneme, s.items[0].stress, start, end, word, stress_known);
     return;
   }
   const MediaTime inner{start.seconds + split_fraction(s) * (end - start)};
-  add(s.items[0].phoneme, s.items[0].stress, start, inner, word);
-  add(s.items[1].phoneme, s.items[1].stress, inner, end, word);
+  add(s.items[0].phoneme, s.items[0].stress, start, inner, word, stress_known);
+  add(s.items[1].phoneme, s.items[1].stress, inner, end, word, stress_known);
 }
 
 void PhonemeTimeline::add(Phoneme p, Stress stress, MediaTime start, MediaTime end,
-                          std::uint32_t word) {
+                          std::uint32_t word, bool stress_known) {
   PhonemeEvent e;
   e.phoneme = p;
   e.stress = stress;
+  e.stress_known = stress_known;
   e.start = start;
   e.end = end;
   e.word = is(p, kPause) ? PhonemeEvent::kNoWord : word;

@@ -27,7 +27,9 @@ class PhonemeTimeline {
   // Appends a pause (Silence or Breath) [start, end); merges into a previous pause of the same kind.
   void add_pause(Phoneme p, MediaTime start, MediaTime end);
   // Appends the phonemes a label spells, sharing [start, end) by split_fraction().
-  void add_spelling(const PhonemeSpelling& s, MediaTime start, MediaTime end, std::uint32_t word);
+  // stress_known false: the source knew no lexical stress (PhonemeEvent::stress_known).
+  void add_spelling(const PhonemeSpelling& s, MediaTime start, MediaTime end, std::uint32_t word,
+                    bool stress_known = true);
   // Silence from the current end to `t` if they are more than kBoundaryTolerance apart.
   void fill_to(MediaTime t);
 
@@ -39,7 +41,8 @@ class PhonemeTimeline {
   std::vector<PhonemeEvent> finish(const std::vector<WordInterval>& words) &&;
 
  private:
-  void add(Phoneme p, Stress stress, MediaTime start, MediaTime end, std::uint32_t word);
+  void add(Phoneme p, Stress stress, MediaTime start, MediaTime end, std::uint32_t word,
+           bool stress_known = true);
 
   std::vector<PhonemeEvent> events_;
   MediaTime end_;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "coarticulation/vocabulary/phoneme_classes.h"
 #include "runtime/formats/output_file.h"
 #include "runtime/formats/phoneme_events_jsonl.h"
 #include "runtime/formats/phoneme_events_jsonl_writer.h"
@@ -106,7 +107,8 @@ TEST_CASE("recognized_events_to_jsonl reads back to the microsecond, with its av
   const std::string rec_text = recognized_events_to_jsonl(recognized, available);
   const AlignedSpeech rec_back = through_file(rec_text, "recognized-unknown.jsonl");
   REQUIRE(rec_back.phonemes.size() == recognized.size());
-  for (const PhonemeEvent& e : rec_back.phonemes) CHECK_FALSE(e.stress_known);
+  for (const PhonemeEvent& e : rec_back.phonemes)
+    if (!is(e.phoneme, kPause)) CHECK_FALSE(e.stress_known);  // a pause has no stress to know
   CHECK_THROWS_AS(recognized_events_to_jsonl(aligned.phonemes, std::vector<double>(1, 0.0)),
                   std::invalid_argument);
 }

@@ -103,7 +103,7 @@ TEST_CASE(
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("jali stream --phonemes-out keeps 'stress unknown': read back, JA/LI still follow the voice",
+TEST_CASE("jali stream --phonemes-out keeps 'stress unknown': rendered from the file, JA/LI still follow the voice",
           "[stream][recognizer][jali][phonemes-out]") {
   const auto dir = jali::test::temp_dir("stream-rec-jali-file");
   const std::string wav = std::string(JALI_TEST_DATA) + "/jali_quiet_loud/quiet_then_loud.wav";
@@ -112,8 +112,10 @@ TEST_CASE("jali stream --phonemes-out keeps 'stress unknown': read back, JA/LI s
   REQUIRE(r1.exit_code == 0);
   const std::string lines = jali::test::slurp(events);
   CHECK(lines.find("\"stress_known\":false") != std::string::npos);
-  // The file read back as the phoneme source: the same JA/LI rise as with the recognizer itself.
-  const auto r2 = run_jali("stream '" + wav + "' --phonemes '" + events.string() + "' --csv '" + again.string() + "'");
+  // The file read back as the phoneme source of an offline render: JA/LI rise with the voice as
+  // they do with the recognizer itself (a file that said nothing of stress gave flat JA/LI).
+  const auto r2 = run_jali("render '" + wav + "' --phonemes '" + events.string() + "' --format csv -o '" +
+                           again.string() + "'");
   INFO(r2.err);
   REQUIRE(r2.exit_code == 0);
   const auto [quiet, loud] = halves(jali::test::slurp(again), 4.228027);
