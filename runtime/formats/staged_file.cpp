@@ -1,5 +1,6 @@
 #include "runtime/formats/staged_file.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -10,16 +11,29 @@
 
 namespace jali {
 
-StagedFile::StagedFile(std::string path)
-    : path_(std::move(path)), temp_path_(path_ + ".part-" + std::to_string(::getpid())) {
-  file_ = std::fopen(temp_path_.c_str(), "wb");
+namespace {
+
+// A path that exists and is not a regular file: a device (/dev/null, /dev/stdout), a FIFO or a
+// socket. Renaming a temporary over it would replace the device node with a plain file.
+bool is_special_file(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
+}
+
+}  // namespace
+
+StagedFile::StagedFile(std::string path) : path_(std::move(path)) {
+  // Special files are written in place: nothing can be staged beside them, and a reader of a
+  // pipe sees the bytes as they come anyway.
+  if (!is_special_file(path_)) temp_path_ = path_ + ".part-" + std::to_string(::getpid());
+  file_ = std::fopen(temp_path_.empty() ? path_.c_str() : temp_path_.c_str(), "wb");
   if (file_ == nullptr)
     throw InputError::at(path_, 0, std::string("cannot create output file: ") + std::strerror(errno));
 }
 
 StagedFile::~StagedFile() {
   if (file_ != nullptr) std::fclose(file_);
-  if (!committed_) std::remove(temp_path_.c_str());
+  if (!committed_ && !temp_path_.empty()) std::remove(temp_path_.c_str());
 }
 
 void StagedFile::append(std::string_view text) {
@@ -36,7 +50,7 @@ void StagedFile::commit() {
   file_ = nullptr;
   if (!flushed || !closed)
     throw InputError::at(path_, 0, std::string("cannot write output file: ") + std::strerror(errno));
-  if (std::rename(temp_path_.c_str(), path_.c_str()) != 0)
+  if (!temp_path_.empty() && std::rename(temp_path_.c_str(), path_.c_str()) != 0)
     throw InputError::at(path_, 0, std::string("cannot move output into place: ") + std::strerror(errno));
   committed_ = true;
 }

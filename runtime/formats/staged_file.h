@@ -4,7 +4,8 @@
 // Destroyed uncommitted (an error, a crash path), the temporary is removed: a reader never sees
 // a half-written output (docs/render.md). The file sinks and every command's output (write_output)
 // go through it. May block (never on a real-time thread); throws InputError naming the path
-// when the file cannot be created, written or renamed.
+// when the file cannot be created, written or renamed. A path that is a device, FIFO or socket
+// (`-o /dev/null`, a named pipe) is written in place, never replaced.
 #include <cstdio>
 #include <string>
 #include <string_view>

@@ -2,13 +2,16 @@
 // renamed over it only when complete, removed when the write fails. The WAV writer too.
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "coarticulation/vocabulary/input_error.h"
@@ -122,4 +125,27 @@ TEST_CASE("a failed WAV write leaves no temporary and no half file", "[sources][
     CHECK(entries(dir).empty());
     fs::remove_all(dir);
   }
+}
+
+TEST_CASE("a special file (a FIFO here, /dev/null alike) is written in place, never replaced",
+          "[sources][staged]") {
+  const fs::path dir = fresh_dir("fifo");
+  const fs::path fifo = dir / "out.fifo";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  std::string received;
+  std::thread reader([&] {
+    std::ifstream in(fifo, std::ios::binary);
+    received.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  });
+  {
+    StagedFile out(fifo.string());
+    out.append("t,ja,li\n");
+    out.append("0.000,0.5,0.5\n");
+    out.commit();
+  }
+  reader.join();
+  CHECK(received == "t,ja,li\n0.000,0.5,0.5\n");
+  CHECK(fs::is_fifo(fifo));                                     // still the FIFO
+  CHECK(entries(dir) == std::vector<std::string>{"out.fifo"});  // nothing staged beside it
+  fs::remove_all(dir);
 }
