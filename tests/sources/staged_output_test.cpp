@@ -2,10 +2,12 @@
 // renamed over it only when complete, removed when the write fails. The WAV writer too.
 #include <catch2/catch.hpp>
 
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -147,5 +149,54 @@ TEST_CASE("a special file (a FIFO here, /dev/null alike) is written in place, ne
   CHECK(received == "t,ja,li\n0.000,0.5,0.5\n");
   CHECK(fs::is_fifo(fifo));                                     // still the FIFO
   CHECK(entries(dir) == std::vector<std::string>{"out.fifo"});  // nothing staged beside it
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a symbolic link stays a link, and an existing file keeps its permissions", "[sources][staged]") {
+  const fs::path dir = fresh_dir("link");
+  const fs::path target = dir / "frames.csv", link = dir / "latest.csv";
+  { std::ofstream(target) << "old\n"; }
+  fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write);  // 0600
+  fs::create_symlink(target.filename(), link);
+  {
+    StagedFile out(link.string());
+    out.append("new\n");
+    out.commit();
+  }
+  CHECK(fs::is_symlink(link));
+  CHECK(test::slurp(target) == "new\n");
+  CHECK((fs::status(target).permissions() & fs::perms::all) == (fs::perms::owner_read | fs::perms::owner_write));
+  CHECK(entries(dir) == std::vector<std::string>{"frames.csv", "latest.csv"});
+  fs::remove_all(dir);
+}
+
+TEST_CASE("after a failed write nothing is committed: the previous file stays as it was", "[sources][staged]") {
+  const fs::path dir = fresh_dir("failed");
+  const fs::path target = dir / "frames.csv";
+  { std::ofstream(target) << "the previous output\n"; }
+  // A file size limit makes the writes fail as a full disk would (EFBIG instead of ENOSPC).
+  std::signal(SIGXFSZ, SIG_IGN);
+  rlimit old_limit{};
+  REQUIRE(::getrlimit(RLIMIT_FSIZE, &old_limit) == 0);
+  rlimit small = old_limit;
+  small.rlim_cur = 64 * 1024;
+  REQUIRE(::setrlimit(RLIMIT_FSIZE, &small) == 0);
+  {
+    StagedFile out(target.string());
+    const std::string block(256 * 1024, 'x');
+    CHECK_THROWS_AS(out.append(block), InputError);
+    CHECK_THROWS_AS(out.append("more\n"), InputError);  // a caller that carries on is refused
+    CHECK_THROWS_WITH(out.commit(), Catch::Contains("an earlier write failed"));
+  }
+  REQUIRE(::setrlimit(RLIMIT_FSIZE, &old_limit) == 0);
+  CHECK(test::slurp(target) == "the previous output\n");
+  CHECK(entries(dir) == std::vector<std::string>{"frames.csv"});  // no temporary left
+  // A device that fails its writes (/dev/full) is written in place, and stays a device.
+  if (fs::exists("/dev/full")) {
+    StagedFile full("/dev/full");
+    CHECK_THROWS_AS(full.append(std::string(256 * 1024, 'x')), InputError);
+    CHECK_THROWS_AS(full.commit(), InputError);
+    CHECK(fs::is_character_file("/dev/full"));
+  }
   fs::remove_all(dir);
 }

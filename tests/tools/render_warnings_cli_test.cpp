@@ -4,6 +4,8 @@
 // raise none of them.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+
 #include <sndfile.h>
 
 #include "tools/cli_support.h"
@@ -58,6 +60,8 @@ TEST_CASE("render warnings: none for phonemes and transcripts that belong to the
     INFO(u << " transcript: " << tr.err);
     CHECK(tr.exit_code == 0);
     CHECK(tr.err.empty());
+    // -o /dev/null writes to the device; it must never replace it with a file.
+    CHECK(std::filesystem::is_character_file("/dev/null"));
   }
 }
 
