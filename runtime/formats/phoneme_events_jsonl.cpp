@@ -31,12 +31,21 @@ std::string seconds(double t) {
   return buf;
 }
 
-// "string \"2.5\"", "number 3", "null": what a field holds, for messages.
+// "string \"2.5\"", "number 3", "null", "array of 2 values": what a field holds, for messages.
+// Bounded work whatever the value: containers are not serialized (a deeply nested one would
+// recurse), long strings are cut before they are quoted.
 std::string found(const json& v) {
-  std::string text = v.dump();
+  if (v.is_array() || v.is_object())
+    return std::string(v.type_name()) + " of " + std::to_string(v.size()) + (v.size() == 1 ? " value" : " values");
+  if (v.is_null()) return "null";
+  std::string text = v.is_string() ? json(v.get_ref<const std::string&>().substr(0, 41)).dump() : v.dump();
   if (text.size() > 40) text = text.substr(0, 40) + "...";
-  return std::string(v.type_name()) + (v.is_null() ? "" : " " + text);
+  return std::string(v.type_name()) + " " + text;
 }
+
+// Deeper lines are refused before they are built: a phoneme event is one flat object, and
+// nothing that reads or reports a value should have to walk tens of thousands of levels.
+constexpr int kMaxNesting = 64;
 
 std::string expected_field(const char* name, const char* what, const json& v) {
   return std::string("field \"") + name + "\": expected " + what + ", found " + found(v);
@@ -202,8 +211,15 @@ std::string parse_phoneme_event_line(std::string_view line, PhonemeEventLine& ou
   line = trim(line);
   if (line.empty() || line.front() == '#') return {};
   json j;
+  bool too_deep = false;
   try {
-    j = json::parse(line);
+    j = json::parse(line, [&too_deep](int depth, json::parse_event_t, json&) {
+      if (depth > kMaxNesting) {
+        too_deep = true;
+        return false;  // drop what is below; the line is refused after the parse
+      }
+      return true;
+    });
   } catch (const json::exception& e) {  // parse_error, or out_of_range for e.g. 1e999
     // nlohmann's message reads "[json.exception.parse_error.101] parse error at line 1,
     // column 7: syntax error while parsing ..."; keep from "column".
@@ -211,6 +227,9 @@ std::string parse_phoneme_event_line(std::string_view line, PhonemeEventLine& ou
     if (const auto at = what.find("column"); at != std::string::npos) what = what.substr(at);
     return "expected one JSON object per line, found invalid JSON (" + what + ")";
   }
+  if (too_deep)
+    return "expected a flat JSON object, found values nested more than " + std::to_string(kMaxNesting) +
+           " levels deep";
   if (!j.is_object())
     return "expected a JSON object {\"phoneme\": ..., \"start\": ..., \"end\": ...}, found " +
            found(j);

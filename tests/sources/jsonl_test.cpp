@@ -147,6 +147,28 @@ TEST_CASE("the single-line parser: skip lines, errors as strings, never throws",
   }
 }
 
+TEST_CASE("a line nested 70 000 deep is refused with a short message, without recursing",
+          "[sources][jsonl]") {
+  PhonemeEventLine l;
+  const std::string deep = std::string(70000, '[') + std::string(70000, ']');
+  std::string error;
+  REQUIRE_NOTHROW(error = parse_phoneme_event_line(deep, l));
+  CHECK_THAT(error, Catch::Contains("nested more than 64 levels deep"));
+  const std::string in_field = "{\"phoneme\":" + deep + ",\"start\":0,\"end\":1}";
+  REQUIRE_NOTHROW(error = parse_phoneme_event_line(in_field, l));
+  CHECK_THAT(error, Catch::Contains("nested more than 64 levels deep"));
+  // A shallow container in a field is named by its size, not printed.
+  REQUIRE_NOTHROW(error = parse_phoneme_event_line(R"({"phoneme":[[1,2],[3]],"start":0,"end":1})", l));
+  CHECK_THAT(error, Catch::Contains("found array of 2 values"));
+  // A long string is cut before it is quoted.
+  REQUIRE_NOTHROW(error = parse_phoneme_event_line("{\"phoneme\":\"AA1\",\"start\":\"" +
+                                                       std::string(1 << 20, 'x') + "\",\"end\":1}", l));
+  CHECK(error.size() < 200);
+  // The whole-file reader reports it at its line.
+  CHECK_THROWS_WITH(parse_phoneme_events_jsonl("{\"phoneme\":\"sil\",\"start\":0,\"end\":1}\n" + deep + "\n", "deep.jsonl"),
+                    Catch::Contains("deep.jsonl:2"));
+}
+
 TEST_CASE("word flags stated on lines are checked against the word numbering", "[sources][jsonl]") {
   const std::string text =
       "{\"phoneme\":\"M\",\"start\":0,\"end\":0.1,\"word\":\"me\",\"word_index\":0}\n"
