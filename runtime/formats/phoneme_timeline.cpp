@@ -1,5 +1,7 @@
 #include "runtime/formats/phoneme_timeline.h"
 
+#include <cmath>
+
 #include "coarticulation/vocabulary/phoneme_classes.h"
 
 namespace jali {
@@ -42,6 +44,10 @@ void PhonemeTimeline::add_spelling(const PhonemeSpelling& s, MediaTime start, Me
 
 void PhonemeTimeline::add(Phoneme p, Stress stress, MediaTime start, MediaTime end,
                           std::uint32_t word, bool stress_known) {
+  // A start within kBoundaryTolerance of the previous end is that boundary (a time written with
+  // too few decimals): snapped, so the list is exactly contiguous and no phoneme overlaps the
+  // one before it, which the solver would refuse.
+  if (std::abs(start.seconds - end_.seconds) <= kBoundaryTolerance && end.seconds > end_.seconds) start = end_;
   PhonemeEvent e;
   e.phoneme = p;
   e.stress = stress;

@@ -1,6 +1,7 @@
 #pragma once
 // Builds the contiguous phoneme list every phoneme-file reader delivers (aligned_speech.h):
-// fills gaps with Silence, merges consecutive pauses, splits two-phoneme spellings, and sets
+// fills gaps with Silence, snaps a start within kBoundaryTolerance of the previous end onto it
+// (exactly contiguous, no overlap), merges consecutive pauses, splits two-phoneme spellings, and sets
 // the word flags at the end. Load time only. The readers check order and overlaps first
 // (they know the file's line numbers); this class assumes events arrive in time order.
 #include <vector>

@@ -147,6 +147,20 @@ TEST_CASE("the single-line parser: skip lines, errors as strings, never throws",
   }
 }
 
+TEST_CASE("a boundary written with too few decimals is one boundary: no overlap, no gap", "[sources][jsonl]") {
+  // The M starts 50 us before the vowel ends (rounding), the AA 1 us after the M ends: both are
+  // within the 0.1 ms tolerance, so each start is the previous end and every phoneme is kept.
+  const AlignedSpeech s = parse_phoneme_events_jsonl(
+      "{\"phoneme\":\"AH1\",\"start\":0,\"end\":0.10005}\n"
+      "{\"phoneme\":\"M\",\"start\":0.1,\"end\":0.2}\n"
+      "{\"phoneme\":\"AA1\",\"start\":0.200001,\"end\":0.3}\n",
+      "rounded.jsonl");
+  REQUIRE(s.phonemes.size() == 3);
+  CHECK(s.phonemes[1].phoneme == Phoneme::m);
+  CHECK(s.phonemes[1].start == s.phonemes[0].end);
+  CHECK(s.phonemes[2].start == s.phonemes[1].end);
+}
+
 TEST_CASE("a line nested 70 000 deep is refused with a short message, without recursing",
           "[sources][jsonl]") {
   PhonemeEventLine l;
