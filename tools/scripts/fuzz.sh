@@ -9,7 +9,7 @@ cd "$(dirname "$0")/../.."
 
 seconds=${JALI_FUZZ_SECONDS:-60}
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(fuzz_osc_decode fuzz_ingest fuzz_retarget_map)
+[ ${#targets[@]} -eq 0 ] && targets=(fuzz_osc_decode fuzz_ingest fuzz_retarget_map fuzz_phoneme_jsonl fuzz_textgrid)
 
 cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \

@@ -54,7 +54,8 @@ for preset in $presets; do
     failed=$((failed + f))
   fi
 done
-# Bounded fuzzing of the OSC decoder, the phoneme-event ingest and the map parser.
+# Bounded fuzzing of the OSC decoder, the phoneme-event ingest, the map parser and the phoneme
+# file readers (JSON lines, TextGrid).
 fuzz_seconds=${JALI_FUZZ_SECONDS:-30}
 if [ "$fuzz_seconds" != 0 ]; then
   echo "=== fuzz: ${fuzz_seconds}s per target"
