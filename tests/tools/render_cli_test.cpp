@@ -188,3 +188,22 @@ TEST_CASE("render --transcript / --text: espeak-ng phonemes aligned by pocketsph
   const auto both = run_jali("render " + base + ".wav --phonemes " + base + ".TextGrid --text hi");
   CHECK(both.exit_code != 0);
 }
+
+TEST_CASE("render and analyze onto a full disk fail loudly, to a file as to stdout", "[render][cli]") {
+  if (!std::filesystem::exists("/dev/full")) {
+    WARN("SKIPPED: no /dev/full");
+    return;
+  }
+  const std::string base = corpus("espeak_bilabial");
+  const auto to_file = run_jali("render " + base + ".wav --phonemes " + base + ".TextGrid -o /dev/full");
+  CHECK(to_file.exit_code == 2);
+  CHECK_THAT(to_file.err, Catch::Contains("/dev/full"));
+  for (const std::string args : {"render " + base + ".wav --phonemes " + base + ".TextGrid",
+                                 "analyze " + base + ".wav"}) {
+    INFO(args);
+    const int status = std::system((std::string(JALI_BINARY) + " " + args + " >/dev/full 2>/dev/null").c_str());
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 2);
+  }
+  CHECK(std::filesystem::is_character_file("/dev/full"));
+}
