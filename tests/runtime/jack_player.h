@@ -2,6 +2,8 @@
 // Test helper: a real JACK client (libjack) with one output port that plays a recording once,
 // when asked, then silence. Device tests connect it to the capture ports of the runtime's
 // audio sources on the JACK dummy server (see jack_server.h) to feed them a known signal.
+// Asked to (log_cycles > 0), it logs each cycle it plays in (first sample, frames, JACK time of
+// the cycle's start), so a measurement can date every sample it played.
 #include <jack/jack.h>
 
 #include <atomic>
@@ -15,7 +17,16 @@ namespace jali::test {
 
 class JackPlayer {
  public:
-  explicit JackPlayer(std::vector<float> samples) : samples_(std::move(samples)) {
+  // When the samples of one cycle went out: [position, position + frames) in the cycle that
+  // started at `usecs` (jack_get_cycle_times, JACK's clock: jack_get_time()).
+  struct Cycle {
+    std::uint64_t position = 0;
+    std::uint32_t frames = 0;
+    std::uint64_t usecs = 0;
+  };
+
+  explicit JackPlayer(std::vector<float> samples, std::size_t log_cycles = 0)
+      : samples_(std::move(samples)), cycles_(log_cycles) {
     jack_status_t status{};
     client_ = jack_client_open("jali_test_player", JackNoStartServer, &status);
     if (client_ == nullptr) return;
@@ -55,6 +66,10 @@ class JackPlayer {
     start_counter_.store(&counter, std::memory_order_release);
   }
   bool done() const { return position_.load(std::memory_order_acquire) >= samples_.size(); }
+  // The cycles logged so far (at most log_cycles; read once done()).
+  std::vector<Cycle> cycles() const {
+    return {cycles_.begin(), cycles_.begin() + static_cast<std::ptrdiff_t>(logged_.load(std::memory_order_acquire))};
+  }
 
  private:
   static int process(jack_nframes_t frames, void* self_ptr) {
@@ -65,6 +80,15 @@ class JackPlayer {
         counter != nullptr && counter->load(std::memory_order_acquire) >= self->start_at_.load(std::memory_order_relaxed))
       self->playing_.store(true, std::memory_order_release);
     const bool playing = self->playing_.load(std::memory_order_acquire);
+    if (const std::size_t n = self->logged_.load(std::memory_order_relaxed);
+        playing && pos < self->samples_.size() && n < self->cycles_.size()) {
+      jack_nframes_t current_frames = 0;
+      jack_time_t current_usecs = 0, next_usecs = 0;
+      float period_usecs = 0;
+      jack_get_cycle_times(self->client_, &current_frames, &current_usecs, &next_usecs, &period_usecs);
+      self->cycles_[n] = {pos, frames, current_usecs};
+      self->logged_.store(n + 1, std::memory_order_release);
+    }
     for (jack_nframes_t i = 0; i < frames; ++i)
       out[i] = playing && pos < self->samples_.size() ? self->samples_[pos++] : 0.0f;
     self->position_.store(pos, std::memory_order_release);
@@ -72,6 +96,8 @@ class JackPlayer {
   }
 
   std::vector<float> samples_;
+  std::vector<Cycle> cycles_;  // preallocated: the process callback only writes
+  std::atomic<std::size_t> logged_{0};
   jack_client_t* client_ = nullptr;
   jack_port_t* port_ = nullptr;
   bool ok_ = false;

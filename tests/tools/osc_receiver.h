@@ -30,6 +30,7 @@ struct ReceivedMessage {
   std::vector<std::string> strings;  // the string arguments, in order
   std::int64_t tag_unix_ns = 0;      // the enclosing bundle's time tag
   std::int64_t arrival_unix_ns = 0;  // system clock when the datagram was read
+  std::int64_t arrival_steady_ns = 0;  // the same instant on steady_clock
 };
 
 class OscReceiver {
@@ -89,7 +90,7 @@ class OscReceiver {
 
   struct Collector final : net::OscHandler {
     std::vector<ReceivedMessage>* out = nullptr;
-    std::int64_t arrival = 0;
+    std::int64_t arrival = 0, arrival_steady = 0;
     void on_message(const net::OscMessage& m, net::TimeTag tag) noexcept override {
       ReceivedMessage r;
       r.address = std::string(m.address());
@@ -101,6 +102,7 @@ class OscReceiver {
       }
       r.tag_unix_ns = tag.to_unix_ns();
       r.arrival_unix_ns = arrival;
+      r.arrival_steady_ns = arrival_steady;
       out->push_back(std::move(r));
     }
   };
@@ -111,10 +113,14 @@ class OscReceiver {
       const long n = socket_.receive(buf, 50);
       if (n <= 0) continue;
       const std::int64_t arrival = rt::unix_now_ns();
+      const std::int64_t arrival_steady = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                              std::chrono::steady_clock::now().time_since_epoch())
+                                              .count();
       std::vector<ReceivedMessage> got;
       Collector c;
       c.out = &got;
       c.arrival = arrival;
+      c.arrival_steady = arrival_steady;
       if (net::decode_osc(std::span<const std::byte>(buf.data(), static_cast<std::size_t>(n)), c) !=
           net::OscError::None) {
         malformed_.fetch_add(1);
