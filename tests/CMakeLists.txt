@@ -62,8 +62,9 @@ jali_test_suite(speech_tests speech LABELS threaded LIBS jali_runtime_all)
 # The CLI tests: those that play into the JACK server, receive the CLI's frames on UDP ports or
 # run `jali bench` (SCHED_FIFO workers, a CPU held at SCHED_FIFO 99) are tagged
 # [devices_and_ports] and share the threaded suites' lock (an OscReceiver fails a test case not
-# tagged so, tools/osc_receiver.h); the file-only ones run free.
-jali_test_suite(tools_tests tools LOCK_TAGGED LIBS jali_runtime_all nlohmann_json::nlohmann_json PkgConfig::SNDFILE)
+# tagged so, tools/osc_receiver.h); the file-only ones run free. libjack: the end-to-end delay
+# measurement plays through a JACK client of its own (runtime/jack_player.h).
+jali_test_suite(tools_tests tools LOCK_TAGGED LIBS jali_runtime_all nlohmann_json::nlohmann_json PkgConfig::SNDFILE PkgConfig::JACK)
 
 if(JALI_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
