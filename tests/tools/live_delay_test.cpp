@@ -15,10 +15,15 @@
 //  - bilabial: P, B or M right after a vowel; the lips show it when max(A, I, U, E, O) <= kClosed.
 // Delay of an event at sound instant T (the phone's start) = arrival of the first frame that
 // arrives after T and shows it - T. An event whose state the last frame before T already showed
-// is skipped ("shown before"); one with no such frame presented before its phone's end + kWindow
-// is missed. Parts: look-ahead L; the frame's presentation time (its time tag) - T, i.e. how far
-// past the phone's start the first frame that shows it lies (recognizer, model); arrival - time
-// tag - L (the wait for the block that completes t + L, engine, send, receive).
+// is skipped ("shown before"); one with no such frame arriving before its phone's end + L +
+// kWindow is missed. Parts: look-ahead L; send path = arrival - time tag - L (the wait for the
+// block that completes t + L, engine, send, receive); presented = time tag - T, how far past the
+// phone's start the first frame that shows it lies (recognizer, model).
+// The time tags follow the stream clock, which dates audio by its arrival and follows a device
+// clock that runs slow by 100 ppm at most: the dummy server on a loaded machine falls behind by
+// more (each late cycle), so its tags drift early over minutes. Each frame's tag is therefore
+// corrected by the drift, estimated as the floor of arrival - tag over the frames within
+// kFloorWindow of it, minus the floor in the first seconds of the run (when the clock was right).
 //
 // Settings from the environment: JALI_LIVE_DELAY_FILES (wav files and/or directories of them,
 // whitespace-separated; default tests/data/corpus), JALI_LIVE_DELAY_LATENCIES (ms, default
@@ -57,6 +62,8 @@ constexpr double kGap = 0.8;      // silence between files (s)
 constexpr double kLeadIn = 1.5;   // silence before the first file (s)
 constexpr double kPause = 0.3;    // no phone for this long: the next vowel is an onset (s)
 constexpr double kWindow = 0.2;   // a frame showing an event is presented before its phone's end + this (s)
+constexpr double kFloorWindow = 1.0;  // s either side of a frame for its arrival - tag floor
+constexpr double kFloorStart = 3.0;   // s of frames (after the first second) whose floor is the reference
 constexpr float kOpen = 0.2f;     // mouth open: max(A, I, U, E, O) at or above
 constexpr float kClosed = 0.1f;   // lips closed: max(A, I, U, E, O) at or below
 
@@ -158,6 +165,12 @@ class SoundClock {
     const double before_end = static_cast<double>(c->position + c->frames - sample) / rate_;
     return static_cast<std::int64_t>(c->usecs) * 1000 + offset_ - static_cast<std::int64_t>(before_end * 1e9);
   }
+  // How far JACK's timeline (samples played / rate) fell behind the cycles' start times over the run (ms).
+  double timeline_lag_ms() const {
+    if (cycles_.size() < 2) return 0;
+    const double elapsed = static_cast<double>(cycles_.back().usecs - cycles_.front().usecs) * 1e-3;
+    return elapsed - static_cast<double>(cycles_.back().position - cycles_.front().position) * 1e3 / rate_;
+  }
   // Cycles that did not start one period after the previous one (an xrun or a late wake-up).
   std::size_t irregular_cycles() const {
     std::size_t n = 0;
@@ -214,6 +227,44 @@ std::vector<VmcFrame> vmc_frames(const std::vector<test::ReceivedMessage>& messa
   return frames;
 }
 
+struct TagDrift {
+  double floor_ms = NAN;    // arrival - tag in the first seconds
+  double largest_ms = NAN;  // the largest correction made
+};
+
+// Takes the stream clock's drift out of the tags (see the top).
+TagDrift correct_tag_drift(std::vector<VmcFrame>& frames) {
+  if (frames.empty()) return {};
+  std::vector<std::int64_t> d(frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) d[i] = frames[i].arrival_steady_ns - frames[i].tag_steady_ns;
+  const auto window = static_cast<std::int64_t>(kFloorWindow * 1e9);
+  std::vector<std::int64_t> floor(frames.size());
+  std::size_t lo = 0, hi = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const std::int64_t t = frames[i].arrival_steady_ns;
+    while (frames[lo].arrival_steady_ns < t - window) ++lo;
+    while (hi < frames.size() && frames[hi].arrival_steady_ns <= t + window) ++hi;
+    floor[i] = *std::min_element(d.begin() + static_cast<std::ptrdiff_t>(lo), d.begin() + static_cast<std::ptrdiff_t>(hi));
+  }
+  const std::int64_t first = frames.front().arrival_steady_ns;
+  std::int64_t reference = INT64_MAX;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const std::int64_t since = frames[i].arrival_steady_ns - first;
+    if (since >= 1'000'000'000 && since < static_cast<std::int64_t>((1.0 + kFloorStart) * 1e9))
+      reference = std::min(reference, d[i]);
+  }
+  if (reference == INT64_MAX) reference = d.front();
+  std::int64_t largest = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    frames[i].tag_steady_ns += floor[i] - reference;
+    // Not from the start-up and the end (frames flushed at the end of input come early).
+    const bool inside = frames[i].arrival_steady_ns - first >= 1'000'000'000 &&
+                        frames.back().arrival_steady_ns - frames[i].arrival_steady_ns >= 2'000'000'000;
+    if (inside && std::llabs(floor[i] - reference) > std::llabs(largest)) largest = floor[i] - reference;
+  }
+  return {reference * 1e-6, largest * 1e-6};
+}
+
 struct Measured {
   const Event* event = nullptr;
   double total_ms = 0, presented_ms = 0, transport_ms = 0;
@@ -224,7 +275,8 @@ struct Outcome {
   std::size_t before = 0, missed = 0, unplayed = 0;
 };
 
-Outcome measure(const std::vector<Event>& events, const std::vector<VmcFrame>& frames, const SoundClock& sound) {
+Outcome measure(const std::vector<Event>& events, const std::vector<VmcFrame>& frames, const SoundClock& sound,
+                double latency_ms) {
   Outcome out;
   for (const Event& e : events) {
     if (!sound.covers(e.end)) {
@@ -235,20 +287,20 @@ Outcome measure(const std::vector<Event>& events, const std::vector<VmcFrame>& f
       return e.kind == Event::Onset ? f.mouth >= kOpen : f.mouth <= kClosed;
     };
     const std::int64_t t = sound.at(e.start);
-    const std::int64_t last_presented = sound.at(e.end) + static_cast<std::int64_t>(kWindow * 1e9);
+    const std::int64_t last_arrival = sound.at(e.end) + static_cast<std::int64_t>((kWindow + latency_ms * 1e-3) * 1e9);
     auto k = std::find_if(frames.begin(), frames.end(), [&](const VmcFrame& f) { return f.arrival_steady_ns >= t; });
     if (k == frames.begin() || k == frames.end() || shows(*(k - 1))) {
       ++out.before;
       continue;
     }
-    for (; k != frames.end() && k->tag_steady_ns <= last_presented && !shows(*k); ++k) {
+    for (; k != frames.end() && k->arrival_steady_ns <= last_arrival && !shows(*k); ++k) {
     }
-    if (k == frames.end() || k->tag_steady_ns > last_presented) {
+    if (k == frames.end() || k->arrival_steady_ns > last_arrival) {
       ++out.missed;
       continue;
     }
     out.shown.push_back({&e, (k->arrival_steady_ns - t) * 1e-6, (k->tag_steady_ns - t) * 1e-6,
-                         (k->arrival_steady_ns - k->tag_steady_ns) * 1e-6});
+                         (k->arrival_steady_ns - k->tag_steady_ns) * 1e-6 - latency_ms});
   }
   return out;
 }
@@ -316,7 +368,7 @@ TEST_CASE("jali live: end-to-end delay of the mouth behind the voice at a VMC re
   std::ofstream tsv;
   if (const char* p = std::getenv("JALI_LIVE_DELAY_TSV"); p != nullptr && *p != '\0') {
     tsv.open(p);
-    tsv << "latency_ms\tkind\tfile\ttotal_ms\tpresented_minus_sound_ms\tarrival_minus_tag_ms\n";
+    tsv << "latency_ms\tkind\tfile\ttotal_ms\tpresented_minus_sound_ms\tsend_path_ms\n";
   }
 
   for (const double latency : latencies()) {
@@ -361,8 +413,9 @@ TEST_CASE("jali live: end-to-end delay of the mouth behind the voice at a VMC re
     CHECK(std::stoi(test::slurp(rc)) == 0);
 
     const SoundClock sound(player.cycles(), rate, jack_offset_start);
-    const std::vector<VmcFrame> frames = vmc_frames(receiver.messages());
-    const Outcome o = measure(pl.events, frames, sound);
+    std::vector<VmcFrame> frames = vmc_frames(receiver.messages());
+    const TagDrift drift = correct_tag_drift(frames);
+    const Outcome o = measure(pl.events, frames, sound, latency);
     std::smatch m;
     const bool published = std::regex_search(log, m, std::regex(R"(osc: (\d+) frames published)"));
     const long sent = published ? std::stol(m[1]) : -1;
@@ -374,10 +427,13 @@ TEST_CASE("jali live: end-to-end delay of the mouth behind the voice at a VMC re
                 "%zu irregular JACK cycles, recognizer gap samples %s, JACK clock - steady_clock drift %.3f ms\n",
                 latency, pl.files, seconds, frames.size(), sent, sound.irregular_cycles(), gaps.c_str(),
                 (jack_offset_end - jack_offset_start) * 1e-6);
+    std::printf("arrival - time tag: floor %.1f ms in the first seconds; tag drift up to %.1f ms (taken out); "
+                "JACK's timeline fell %.1f ms behind its cycle times\n",
+                drift.floor_ms, drift.largest_ms, sound.timeline_lag_ms());
     std::printf("events: %zu onsets and bilabials; %zu shown, %zu shown before their sound, %zu missed, %zu not played\n",
                 pl.events.size(), o.shown.size(), o.before, o.missed, o.unplayed);
     std::printf("%-9s %4s  %-22s %-26s %-26s\n", "", "n", "total p50 / p90 (ms)", "presented - sound p50/p90",
-                "arrival - tag p50/p90");
+                "send path p50/p90");
     const char* names[] = {"onsets", "bilabials", "all"};
     const int kinds[] = {Event::Onset, Event::Bilabial, -1};
     for (int i = 0; i < 3; ++i) {
@@ -387,6 +443,7 @@ TEST_CASE("jali live: end-to-end delay of the mouth behind the voice at a VMC re
     }
     const Summary all = summarize(o, -1);
     std::printf("beyond the look-ahead: p50 %.1f ms, p90 %.1f ms\n", all.total50 - latency, all.total90 - latency);
+    std::fflush(stdout);
     if (tsv.is_open())
       for (const auto& x : o.shown)
         tsv << latency << '\t' << (x.event->kind == Event::Onset ? "onset" : "bilabial") << '\t' << x.event->file
