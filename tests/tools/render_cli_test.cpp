@@ -198,7 +198,7 @@ TEST_CASE("render and analyze onto a full disk fail loudly, to a file as to stdo
   const auto to_file = run_jali("render " + base + ".wav --phonemes " + base + ".TextGrid -o /dev/full");
   CHECK(to_file.exit_code == 2);
   CHECK_THAT(to_file.err, Catch::Contains("/dev/full"));
-  for (const std::string args : {"render " + base + ".wav --phonemes " + base + ".TextGrid",
+  for (const std::string& args : {"render " + base + ".wav --phonemes " + base + ".TextGrid",
                                  "analyze " + base + ".wav"}) {
     INFO(args);
     const int status = std::system((std::string(JALI_BINARY) + " " + args + " >/dev/full 2>/dev/null").c_str());
