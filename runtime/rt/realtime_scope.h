@@ -4,7 +4,7 @@
 // Contract: code inside a RealtimeScope (audio callbacks, file-replay delivery, engine workers
 // per block) never allocates, frees, locks or blocks. Production builds only keep a
 // thread-local depth (one increment on entry, one decrement on exit: no allocation, no lock,
-// no system call). A test binary installs probes (tests/runtime/realtime_interposer.cpp
+// no system call). A test binary installs probes (tests/support/realtime_interposer.cpp
 // replaces malloc/free and pthread_mutex_lock, or uses the sanitizer allocator hooks) that call
 // count_*() below; those count only while the calling thread is inside a scope, so a test can
 // run real device callbacks and assert "zero allocations, frees and locks after warm-up".

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis_test_data.h"
+#include "support/analysis_test_data.h"
 #include "coarticulation/vocabulary/phoneme.h"
 
 namespace jali::test {

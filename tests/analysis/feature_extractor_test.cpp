@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "analysis/feature_extractor.h"
-#include "analysis_test_data.h"
+#include "support/analysis_test_data.h"
 
 namespace {
 

@@ -14,7 +14,7 @@
 
 #include "analysis/intensity_window.h"
 #include "analysis/streaming_intensity.h"
-#include "analysis_test_data.h"
+#include "support/analysis_test_data.h"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include "net/frame_encoder.h"
 #include "net/osc_reader.h"
 #include "net/stream_monitor.h"
-#include "net_test_support.h"
+#include "support/net_test_support.h"
 #include "coarticulation/vocabulary/input_error.h"
 
 using namespace jali;

@@ -8,7 +8,7 @@
 #include "net/ingest.h"
 #include "net/osc_listener.h"
 #include "net/osc_writer.h"
-#include "net_test_support.h"
+#include "support/net_test_support.h"
 
 using namespace jali;
 using namespace jali::net;

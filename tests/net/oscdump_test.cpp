@@ -11,7 +11,7 @@
 #include "runtime/sinks/publisher.h"
 #include "runtime/rt/wall_clock.h"
 #include "net/retarget_map.h"
-#include "net_test_support.h"
+#include "support/net_test_support.h"
 
 using namespace jali;
 using namespace jali::net;

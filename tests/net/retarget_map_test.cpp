@@ -8,7 +8,7 @@
 
 #include "net/profile.h"
 #include "net/retarget_map.h"
-#include "net_test_support.h"
+#include "support/net_test_support.h"
 #include "coarticulation/vocabulary/input_error.h"
 
 using namespace jali;

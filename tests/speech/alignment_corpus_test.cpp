@@ -7,7 +7,7 @@
 #include <fstream>
 #include <numeric>
 
-#include "pocketsphinx_test_corpus.h"
+#include "support/pocketsphinx_test_corpus.h"
 #include "runtime/speech/phone_alignment.h"
 #include "runtime/speech/pocketsphinx_scoring.h"
 

@@ -7,7 +7,7 @@
 #include <cstdio>
 
 #include "coarticulation/viseme_table.h"
-#include "pocketsphinx_test_corpus.h"
+#include "support/pocketsphinx_test_corpus.h"
 #include "runtime/speech/pocketsphinx_recognizer.h"
 #include "runtime/speech/pocketsphinx_scoring.h"
 

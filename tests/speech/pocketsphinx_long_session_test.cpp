@@ -10,7 +10,7 @@
 #include <cstdio>
 
 #include "analysis/resampler.h"
-#include "pocketsphinx_test_corpus.h"
+#include "support/pocketsphinx_test_corpus.h"
 #include "runtime/speech/pocketsphinx_recognizer.h"
 #include "runtime/speech/pocketsphinx_scoring.h"
 

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "pocketsphinx_test_corpus.h"
+#include "support/pocketsphinx_test_corpus.h"
 #include "runtime/speech/pocketsphinx_recognizer.h"
 
 using namespace jali;

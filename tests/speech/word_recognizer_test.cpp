@@ -6,7 +6,7 @@
 #include <cmath>
 #include <set>
 
-#include "pocketsphinx_test_corpus.h"
+#include "support/pocketsphinx_test_corpus.h"
 #include "runtime/speech/pocketsphinx_scoring.h"
 #include "runtime/speech/speech_from_audio.h"
 #include "runtime/speech/word_recognizer.h"

@@ -7,17 +7,14 @@
 #include <fstream>
 #include <map>
 #include <set>
-#include <random>
 #include <thread>
 
 #include "tools/bench/bench_report.h"
-#include "runtime/rt/latency_histogram.h"
 #include "coarticulation/vocabulary/input_error.h"
 #include "runtime/rt/huge_page_heap.h"
-#include "tests/scoped_env.h"
-#include "tests/tools/cli_support.h"
+#include "support/scoped_env.h"
+#include "tools/cli_support.h"
 
-using jali::rt::FineHistogram;
 using nlohmann::json;
 
 namespace {
@@ -265,37 +262,6 @@ TEST_CASE("bench: --cpu-latency -1 runs without a CPU latency request and says s
   CHECK(j["scheduling"].get<std::string>().find("CPU latency QoS not requested") != std::string::npos);
   CHECK(j["idle_halts"].get<std::int64_t>() >= -1);  // idle CPUs may halt now: counted, not bounded
   CHECK(j["frames"].get<std::uint64_t>() > 0);
-}
-
-TEST_CASE("histogram: values are exact below 128 and within 1/128 above, quantiles by rank") {
-  FineHistogram h;
-  CHECK(h.quantile(0.5) == 0);
-  for (std::int64_t v = 0; v < 128; ++v) CHECK(FineHistogram::upper_of(FineHistogram::index_of(v)) == v);
-  std::mt19937_64 rng(7);
-  for (int i = 0; i < 20000; ++i) {
-    const auto v = static_cast<std::int64_t>(rng() % (std::uint64_t{1} << 39));
-    const std::int64_t up = FineHistogram::upper_of(FineHistogram::index_of(v));
-    REQUIRE(up >= v);
-    REQUIRE(static_cast<double>(up - v) <= static_cast<double>(v) / 128.0);
-  }
-  for (std::int64_t v = 1; v <= 1000; ++v) h.record(v * 1000);  // 1 µs .. 1 ms
-  CHECK(h.count() == 1000);
-  CHECK(h.max() == 1'000'000);
-  CHECK(h.min() == 1000);
-  CHECK(h.quantile(1.0) == 1'000'000);
-  const auto p50 = static_cast<double>(h.quantile(0.5));
-  CHECK(p50 >= 500'000.0);
-  CHECK(p50 <= 500'000.0 * (1.0 + 1.0 / 128));
-  const auto p99 = static_cast<double>(h.quantile(0.99));
-  CHECK(p99 >= 990'000.0);
-  CHECK(p99 <= 990'000.0 * (1.0 + 1.0 / 128));
-  FineHistogram g;
-  g.record(5'000'000);
-  g.merge(h);
-  CHECK(g.count() == 1001);
-  CHECK(g.max() == 5'000'000);
-  h.record(-5);  // clamped to 0, counted
-  CHECK(h.min() == 0);
 }
 
 TEST_CASE("bench: --compare ratios and verdicts") {

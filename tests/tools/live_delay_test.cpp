@@ -48,7 +48,7 @@
 #include "analysis/resampler.h"
 #include "runtime/formats/audio_file.h"
 #include "runtime/formats/phoneme_file.h"
-#include "runtime/jack_player.h"
+#include "support/jack_player.h"
 #include "runtime/rt/wall_clock.h"
 #include "tools/cli_support.h"
 #include "tools/osc_receiver.h"

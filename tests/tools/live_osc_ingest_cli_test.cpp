@@ -7,7 +7,7 @@
 #include <sstream>
 #include <thread>
 
-#include "net/net_test_support.h"
+#include "support/net_test_support.h"
 #include "tools/cli_support.h"
 
 namespace {

@@ -13,7 +13,7 @@
 #include <sstream>
 #include <thread>
 
-#include "net/net_test_support.h"
+#include "support/net_test_support.h"
 #include "runtime/formats/audio_file.h"
 #include "runtime/audio/audio_playback.h"
 #include "analysis/resampler.h"

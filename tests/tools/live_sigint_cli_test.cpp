@@ -12,7 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "net/net_test_support.h"
+#include "support/net_test_support.h"
 #include "tools/cli_support.h"
 #include "tools/osc_receiver.h"
 

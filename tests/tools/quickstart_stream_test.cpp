@@ -11,7 +11,7 @@
 #include <regex>
 #include <string>
 
-#include "cli_support.h"
+#include "tools/cli_support.h"
 
 using namespace jali::test;
 

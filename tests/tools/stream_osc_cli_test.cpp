@@ -7,7 +7,7 @@
 #include <chrono>
 #include <thread>
 
-#include "net/net_test_support.h"
+#include "support/net_test_support.h"
 #include "net/osc_writer.h"
 #include "tools/cli_support.h"
 

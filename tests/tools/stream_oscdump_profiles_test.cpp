@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "net/net_test_support.h"
+#include "support/net_test_support.h"
 #include "net/profile.h"
 #include "net/retarget_map.h"
 #include "tools/cli_support.h"

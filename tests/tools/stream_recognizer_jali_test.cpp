@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "cli_support.h"
+#include "tools/cli_support.h"
 
 using jali::test::run_jali;
 

@@ -26,14 +26,16 @@ failed=0
 for preset in $presets; do
   echo "=== build: $preset"
   cmake --preset "$preset" >/dev/null
-  # TSan checks the threaded suites only: build just those (and the CLI they run).
+  # TSan only runs the tests labelled tsan (tests/CMakeLists.txt: the suites that start threads
+  # and the CLI tests tagged [tsan]); it is slow and the pure suites are single-threaded. Build
+  # just those suites and the CLI they run.
   targets=()
-  [ "$preset" = tsan ] && targets=(--target jali runtime_tests net_tests speech_tests)
+  [ "$preset" = tsan ] && targets=(--target jali rt_tests pipeline_tests audio_tests sinks_tests engine_tests
+                                   speech_tests live_tests net_tests bench_tests tools_tests)
   cmake --build --preset "$preset" -j "$jobs" "${targets[@]}"
   echo "=== test: $preset"
-  # TSan only runs the suites that start threads; it is slow and the pure ones are single-threaded.
   filter=()
-  [ "$preset" = tsan ] && filter=(-L '^(runtime|net|speech)$')
+  [ "$preset" = tsan ] && filter=(-L '^tsan$')
   log=build/ctest-$preset.log
   JALI_JACKD_LOG=$PWD/build/jackd-$preset.log start_jack_dummy
   set +e

@@ -1,0 +1,214 @@
+// `jali analyze` end to end (runs the built CLI, JALI_BINARY): output format, the band
+// header, WAV variants (8-bit, float, stereo down-mix, NaN samples, one sample) and errors
+// that leave nothing half-written.
+#include <catch2/catch.hpp>
+#include <sndfile.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "support/analysis_test_data.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch_dir() {
+  const fs::path d = fs::temp_directory_path() / ("jali_analyze_test_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int run(const std::string& args, const fs::path& err) {
+  const std::string cmd = std::string(JALI_BINARY) + " analyze " + args + " 2>" + err.string();
+  return std::system(cmd.c_str());
+}
+
+struct Row {
+  double t, f0, db, hf;
+};
+
+std::vector<Row> rows(const std::string& tsv) {
+  std::vector<Row> r;
+  std::istringstream in(tsv);
+  std::string line;
+  bool header = false;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      CHECK(line == "t\tf0\tintensity_db\thf_intensity_db");
+      header = true;
+      continue;
+    }
+    Row x{};
+    std::istringstream ls(line);
+    ls >> x.t >> x.f0 >> x.db >> x.hf;
+    r.push_back(x);
+  }
+  return r;
+}
+
+void write_wav(const fs::path& p, const std::vector<float>& interleaved, int rate, int channels, int format) {
+  SF_INFO info{};
+  info.samplerate = rate;
+  info.channels = channels;
+  info.format = SF_FORMAT_WAV | format;
+  SNDFILE* f = sf_open(p.string().c_str(), SFM_WRITE, &info);
+  REQUIRE(f != nullptr);
+  sf_command(f, SFC_SET_CLIPPING, nullptr, SF_TRUE);
+  sf_writef_float(f, interleaved.data(), static_cast<sf_count_t>(interleaved.size() / channels));
+  sf_close(f);
+}
+
+const std::string kCorpus = std::string(JALI_TEST_DATA) + "/corpus/";
+
+}  // namespace
+
+TEST_CASE("jali analyze writes the tsv contract", "[analysis][cli]") {
+  const fs::path d = scratch_dir();
+  const fs::path out = d / "a.tsv";
+  REQUIRE(run(kCorpus + "human_alsa_front_left.wav -o " + out.string(), d / "err") == 0);
+  const std::string text = slurp(out);
+  CHECK(text.find("# hf band: 8000.0 - 20000.0 Hz") != std::string::npos);
+  const auto r = rows(text);
+  const auto ref = jali::test::read_praat_tsv(kCorpus + "human_alsa_front_left.praat.tsv");
+  REQUIRE(r.size() == ref.size());
+  for (std::size_t i = 0; i < r.size(); ++i) CHECK(r[i].t == Approx(0.01 * i).margin(1e-9));
+
+  REQUIRE(run(kCorpus + "espeak_bilabial.wav --step 0.005 --format json -o " + (d / "a.json").string(),
+              d / "err") == 0);
+  const std::string json = slurp(d / "a.json");
+  CHECK(json.find("\"hf_band_hz\"") != std::string::npos);
+  CHECK(json.find("\"frames\"") != std::string::npos);
+  fs::remove_all(d);
+}
+
+TEST_CASE("jali analyze reads 8-bit, float and stereo WAVs and says when it down-mixes", "[analysis][cli]") {
+  const fs::path d = scratch_dir();
+  const auto a = jali::test::read_wav(kCorpus + "festival_slt_question.wav");
+  REQUIRE(run(kCorpus + "festival_slt_question.wav -o " + (d / "ref.tsv").string(), d / "err") == 0);
+  const auto ref = rows(slurp(d / "ref.tsv"));
+
+  std::vector<float> stereo;
+  for (float v : a.samples) {
+    stereo.push_back(v);
+    stereo.push_back(v);
+  }
+  write_wav(d / "u8.wav", a.samples, a.sample_rate, 1, SF_FORMAT_PCM_U8);
+  write_wav(d / "f32.wav", a.samples, a.sample_rate, 1, SF_FORMAT_FLOAT);
+  write_wav(d / "stereo.wav", stereo, a.sample_rate, 2, SF_FORMAT_PCM_16);
+  for (const char* name : {"u8", "f32", "stereo"}) {
+    INFO(name);
+    const fs::path tsv = d / (std::string(name) + ".tsv");
+    REQUIRE(run((d / (std::string(name) + ".wav")).string() + " -o " + tsv.string(), d / "err") == 0);
+    const std::string text = slurp(tsv);
+    const auto r = rows(text);
+    REQUIRE(r.size() == ref.size());
+    int agree = 0;
+    double diff = 0.0;
+    int loud = 0;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      agree += (r[i].f0 > 0) == (ref[i].f0 > 0);
+      if (ref[i].db > 50.0) {
+        diff += std::fabs(r[i].db - ref[i].db);
+        ++loud;
+      }
+    }
+    if (std::string(name) == "u8") {
+      CHECK(agree >= 0.9 * r.size());  // 8-bit: quantisation noise, a few voicing edges move
+      CHECK(diff / loud < 1.0);
+    } else {
+      CHECK(agree == static_cast<int>(r.size()));
+      CHECK(diff / loud < 0.01);
+    }
+    if (std::string(name) == "stereo") {
+      CHECK(text.find("2 channels, down-mixed to mono") != std::string::npos);
+      CHECK(slurp(d / "err").find("down-mixed") != std::string::npos);
+    }
+  }
+  fs::remove_all(d);
+}
+
+TEST_CASE("jali analyze counts NaN samples and handles a one-sample file", "[analysis][cli]") {
+  const fs::path d = scratch_dir();
+  auto a = jali::test::read_wav(kCorpus + "flite_slt_fricative.wav");
+  for (std::size_t i = 500; i < a.samples.size(); i += 1000) a.samples[i] = std::numeric_limits<float>::quiet_NaN();
+  write_wav(d / "nan.wav", a.samples, a.sample_rate, 1, SF_FORMAT_FLOAT);
+  REQUIRE(run((d / "nan.wav").string() + " -o " + (d / "nan.tsv").string(), d / "err") == 0);
+  const std::size_t expected = (a.samples.size() - 500 + 999) / 1000;
+  CHECK(slurp(d / "nan.tsv").find("# nonfinite samples (analysed as 0): " + std::to_string(expected)) !=
+        std::string::npos);
+  CHECK(slurp(d / "err").find("NaN/Inf") != std::string::npos);
+  for (const auto& r : rows(slurp(d / "nan.tsv"))) {
+    CHECK(std::isfinite(r.db));
+    CHECK(std::isfinite(r.f0));
+  }
+
+  write_wav(d / "one.wav", {0.25f}, 16000, 1, SF_FORMAT_PCM_16);
+  REQUIRE(run((d / "one.wav").string() + " -o " + (d / "one.tsv").string(), d / "err") == 0);
+  CHECK(rows(slurp(d / "one.tsv")).size() == 1);
+  fs::remove_all(d);
+}
+
+TEST_CASE("jali analyze errors name the file and leave the output untouched", "[analysis][cli]") {
+  const fs::path d = scratch_dir();
+  const fs::path out = d / "keep.tsv";
+  {
+    std::ofstream(out) << "previous content\n";
+  }
+  CHECK(run((d / "missing.wav").string() + " -o " + out.string(), d / "err") != 0);
+  CHECK(slurp(d / "err").find("missing.wav") != std::string::npos);
+  CHECK(run(kCorpus + "espeak_bilabial.wav --step 0.5 -o " + out.string(), d / "err") != 0);
+  CHECK(slurp(d / "err").find("step") != std::string::npos);
+  {
+    std::ofstream(d / "not_audio.wav") << "this is not a WAV file\n";
+  }
+  CHECK(run((d / "not_audio.wav").string() + " -o " + out.string(), d / "err") != 0);
+  CHECK(slurp(out) == "previous content\n");
+  for (const auto& e : fs::directory_iterator(d)) CHECK(e.path().string().find(".part") == std::string::npos);
+  fs::remove_all(d);
+}
+
+// analyze writes through jali::write_output, as render, stream and say do: the same staging,
+// the same one-line errors naming the file.
+TEST_CASE("jali analyze: an output it cannot write is one error line naming it, nothing left behind",
+          "[analysis][cli]") {
+  const fs::path d = scratch_dir();
+  const std::string audio = kCorpus + "espeak_bilabial.wav";
+  const fs::path nowhere = d / "no_such_dir" / "out.tsv";
+  const fs::path a_dir = d / "a_dir";  // a directory where the file should go
+  fs::create_directories(a_dir);
+  struct Case {
+    fs::path out;
+    std::string says;
+  };
+  for (const Case& c : {Case{nowhere, "cannot create output file: No such file or directory"},
+                        Case{a_dir, "cannot move output into place: Is a directory"}}) {
+    CHECK(run(audio + " -o " + c.out.string(), d / "err") != 0);
+    const std::string err = slurp(d / "err");
+    INFO(err);
+    CHECK(err.find(c.out.string() + ": " + c.says) != std::string::npos);
+    CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+  }
+  CHECK(fs::is_directory(a_dir));
+  CHECK(fs::is_empty(a_dir));
+  for (const auto& e : fs::directory_iterator(d))
+    CHECK((e.path().filename() == "a_dir" || e.path().filename() == "err"));
+  fs::remove_all(d);
+}
