@@ -110,6 +110,7 @@ if(JALI_BUILD_BENCHMARKS)
     add_executable(jali_microbench ${bench_srcs})
     target_link_libraries(jali_microbench PRIVATE jali_bench jali_pipeline jali_formats jali_net jali_analysis
       jali_coarticulation benchmark::benchmark benchmark::benchmark_main)
+    target_include_directories(jali_microbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(jali_microbench PRIVATE JALI_TEST_DATA="${JALI_TEST_DATA}")
   endif()
 endif()

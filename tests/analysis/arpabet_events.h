@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "support/analysis_test_data.h"
+#include "support/corpus_readers.h"
 #include "coarticulation/vocabulary/phoneme.h"
 
 namespace jali::test {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "analysis/feature_extractor.h"
-#include "support/analysis_test_data.h"
+#include "support/corpus_readers.h"
 
 namespace {
 
@@ -64,12 +64,6 @@ void require_identical(const std::vector<FeatureFrame>& a, const std::vector<Fea
   }
 }
 
-std::vector<float> corpus(const char* id, int* rate) {
-  const auto a = jali::test::read_wav(std::string(JALI_TEST_DATA) + "/corpus/" + id + ".wav");
-  *rate = a.sample_rate;
-  return a.samples;
-}
-
 std::vector<float> tone(int rate, double seconds, double f0, double amplitude) {
   std::vector<float> x(static_cast<std::size_t>(rate * seconds));
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -86,8 +80,9 @@ std::vector<float> tone(int rate, double seconds, double f0, double amplitude) {
 
 TEST_CASE("random block sizes give bit-identical frames", "[analysis][determinism]") {
   for (const char* id : {"espeak_loud_emphatic", "human_alsa_front_left", "festival_slt_question"}) {
-    int rate = 0;
-    const auto x = corpus(id, &rate);
+    const auto audio = jali::test::read_corpus_wav(id);
+    const int rate = audio.sample_rate;
+    const auto& x = audio.samples;
     const auto c = config_for(rate);
     const auto whole = run_whole(c, x);
     REQUIRE(whole.size() > 100);
@@ -105,8 +100,9 @@ TEST_CASE("random block sizes give bit-identical frames", "[analysis][determinis
 TEST_CASE("bit-identical frames at the extremes of step and intensity window", "[analysis][determinism]") {
   // The longest intensity window over the shortest step keeps ~320 frames' sums open at once;
   // the shortest window over the longest step, windows shorter than a step.
-  int rate = 0;
-  const auto speech = corpus("human_alsa_front_left", &rate);
+  const auto speech_audio = jali::test::read_corpus_wav("human_alsa_front_left");
+  const int rate = speech_audio.sample_rate;
+  const auto speech = speech_audio.samples;
   const std::vector<float> x(speech.begin(), speech.begin() + std::min<std::ptrdiff_t>(speech.size(), rate));
   struct Extreme {
     double step, min_pitch;
@@ -208,8 +204,9 @@ TEST_CASE("high-frequency intensity sees a high tone and not a low one", "[analy
 }
 
 TEST_CASE("NaN and Inf samples are counted and analysed as zeros", "[analysis][bad-audio]") {
-  int rate = 0;
-  auto x = corpus("espeak_bilabial", &rate);
+  const auto x_audio = jali::test::read_corpus_wav("espeak_bilabial");
+  const int rate = x_audio.sample_rate;
+  auto x = x_audio.samples;
   auto zeroed = x;
   std::size_t bad = 0;
   for (std::size_t i = 1000; i < x.size(); i += 997) {
@@ -231,8 +228,9 @@ TEST_CASE("NaN and Inf samples are counted and analysed as zeros", "[analysis][b
 }
 
 TEST_CASE("a DC offset changes neither intensity nor voicing much", "[analysis][bad-audio]") {
-  int rate = 0;
-  const auto x = corpus("flite_slt_fricative", &rate);
+  const auto x_audio = jali::test::read_corpus_wav("flite_slt_fricative");
+  const int rate = x_audio.sample_rate;
+  const auto x = x_audio.samples;
   auto dc = x;
   for (float& v : dc) v += 0.25f;
   const auto a = run_whole(config_for(rate), x);
@@ -254,8 +252,9 @@ TEST_CASE("a DC offset changes neither intensity nor voicing much", "[analysis][
 }
 
 TEST_CASE("clipped audio is counted and still tracked", "[analysis][bad-audio]") {
-  int rate = 0;
-  const auto x = corpus("festival_slt_question", &rate);
+  const auto x_audio = jali::test::read_corpus_wav("festival_slt_question");
+  const int rate = x_audio.sample_rate;
+  const auto x = x_audio.samples;
   auto hot = x;
   for (float& v : hot) v = std::clamp(v * 8.0f, -1.0f, 1.0f);
   jali::AnalysisSummary s;
@@ -317,8 +316,9 @@ TEST_CASE("the fixed-lag pitch path equals the whole-sound path on the corpus", 
   for (const char* id : {"espeak_bilabial", "espeak_loud_emphatic", "festival_kal_bilabial", "festival_slt_question",
                          "flite_slt_fricative", "human_alsa_front_left", "human_librivox_0880"}) {
     INFO(id);
-    int rate = 0;
-    const auto x = corpus(id, &rate);
+    const auto audio = jali::test::read_corpus_wav(id);
+    const int rate = audio.sample_rate;
+    const auto& x = audio.samples;
     auto whole = config_for(rate);
     whole.pitch_lookahead_frames = 1000;  // longer than any file: the path of the whole sound
     require_identical(run_whole(config_for(rate), x), run_whole(whole, x));

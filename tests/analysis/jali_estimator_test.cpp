@@ -16,6 +16,7 @@
 #include "analysis/phoneme_measurer.h"
 #include "analysis/running_stats.h"
 #include "arpabet_events.h"
+#include "support/test_data.h"
 
 namespace {
 
@@ -46,7 +47,7 @@ PhonemeEvent ev(Phoneme p, double s, double e, Stress st = Stress::None) {
   return x;
 }
 
-const std::string kQuietLoud = std::string(JALI_TEST_DATA) + "/jali_quiet_loud/quiet_then_loud";
+const std::string kQuietLoud = jali::test::test_data("jali_quiet_loud/quiet_then_loud");
 constexpr double kLoudStarts = 4.228027;  // duration of the quiet half (README)
 
 struct Halves {

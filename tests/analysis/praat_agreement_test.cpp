@@ -14,7 +14,8 @@
 #include <vector>
 
 #include "analysis/feature_extractor.h"
-#include "support/analysis_test_data.h"
+#include "support/corpus_readers.h"
+#include "support/test_data.h"
 
 namespace {
 
@@ -92,7 +93,7 @@ Agreement compare(const std::vector<jali::FeatureFrame>& ours, const std::vector
 
 std::vector<std::string> corpus_ids() {
   std::vector<std::string> ids;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(JALI_TEST_DATA) + "/corpus")) {
+  for (const auto& e : std::filesystem::directory_iterator(jali::test::corpus_dir())) {
     const std::string name = e.path().filename().string();
     const std::string suffix = ".praat.tsv";
     if (name.size() > suffix.size() && name.ends_with(suffix)) ids.push_back(name.substr(0, name.size() - suffix.size()));
@@ -114,8 +115,8 @@ void check_corpus(double (*peak_for)(const jali::test::TestAudio&), const char* 
   Agreement total;
   std::printf("Praat agreement, %s:\n", mode);
   for (const auto& id : ids) {
-    const std::string base = std::string(JALI_TEST_DATA) + "/corpus/" + id;
-    const auto audio = jali::test::read_wav(base + ".wav");
+    const std::string base = jali::test::corpus(id);
+    const auto audio = jali::test::read_corpus_wav(id);
     const auto ref = jali::test::read_praat_tsv(base + ".praat.tsv");
     jali::AnalysisSummary summary;
     const auto ours = analyse(audio, peak_for(audio), &summary);

@@ -14,7 +14,7 @@
 
 #include "analysis/intensity_window.h"
 #include "analysis/streaming_intensity.h"
-#include "support/analysis_test_data.h"
+#include "support/corpus_readers.h"
 
 namespace {
 
@@ -78,18 +78,13 @@ Compared compare(const std::vector<float>& x, double fs, double min_pitch = 100.
   return c;
 }
 
-std::vector<float> corpus(const std::string& id, int* rate) {
-  const auto a = jali::test::read_wav(std::string(JALI_TEST_DATA) + "/corpus/" + id + ".wav");
-  *rate = a.sample_rate;
-  return a.samples;
-}
-
 }  // namespace
 
 TEST_CASE("streaming intensity equals the two-pass window on speech", "[analysis][intensity]") {
   for (const char* id : {"human_alsa_front_left", "festival_slt_question", "espeak_loud_emphatic", "human_librivox_0880"}) {
-    int rate = 0;
-    const auto x = corpus(id, &rate);
+    const auto audio = jali::test::read_corpus_wav(id);
+    const int rate = audio.sample_rate;
+    const auto& x = audio.samples;
     const Compared c = compare(x, rate);
     INFO(id << ": " << c.frames << " frames, worst relative difference " << c.worst_relative);
     CHECK(c.frames > 50);
@@ -99,8 +94,9 @@ TEST_CASE("streaming intensity equals the two-pass window on speech", "[analysis
 }
 
 TEST_CASE("streaming intensity keeps its digits under a DC offset", "[analysis][intensity][bad-audio]") {
-  int rate = 0;
-  const auto speech = corpus("human_alsa_front_left", &rate);
+  const auto speech_audio = jali::test::read_corpus_wav("human_alsa_front_left");
+  const int rate = speech_audio.sample_rate;
+  const auto speech = speech_audio.samples;
   SECTION("quiet speech on a large constant offset") {
     // The sums of x^2 are ~2500x the mean-subtracted power, far more in the pauses: a
     // one-pass sum of x^2 in float would keep no digit of it.

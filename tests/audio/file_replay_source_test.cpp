@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "runtime/audio/file_replay_source.h"
-#include "runtime/formats/audio_file.h"
+#include "support/corpus_utterance.h"
 #include "runtime/rt/realtime_scope.h"
 #include "runtime/rt/spsc_audio_ring.h"
 #include "runtime/rt/stream_clock.h"
@@ -19,8 +19,8 @@ using namespace jali::audio;
 
 namespace {
 
-std::shared_ptr<const AudioClip> corpus_clip(const char* name) {
-  return std::make_shared<const AudioClip>(read_audio_file(std::string(JALI_TEST_DATA) + "/corpus/" + name));
+std::shared_ptr<const AudioClip> shared_corpus_clip(const char* name) {
+  return std::make_shared<const AudioClip>(jali::test::corpus_clip(name));
 }
 
 std::shared_ptr<const AudioClip> ramp_clip(int rate, std::size_t n) {
@@ -54,7 +54,7 @@ std::vector<float> drain(rt::SpscAudioRing& ring, const AudioSource& source, rt:
 
 TEST_CASE("as-fast-as-possible replay with flow control delivers the file exactly, allocation-free",
           "[audio][replay]") {
-  const auto clip = corpus_clip("human_alsa_front_left.wav");
+  const auto clip = shared_corpus_clip("human_alsa_front_left");
   REQUIRE(clip->sample_rate == 48000);
   rt::SpscAudioRing ring(rt::ring_config_for(clip->sample_rate, 0.05, 128));  // 50 ms: far less than the file
   ReplayConfig cfg;

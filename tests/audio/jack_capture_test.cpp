@@ -27,7 +27,7 @@
 #include "support/jack_player.h"
 #include "support/jack_server.h"
 #include "runtime/audio/devices.h"
-#include "runtime/formats/audio_file.h"
+#include "support/corpus_utterance.h"
 #include "runtime/rt/realtime_scope.h"
 #include "runtime/rt/spsc_audio_ring.h"
 #include "runtime/rt/stream_clock.h"
@@ -127,7 +127,7 @@ std::size_t best_lag(const std::vector<float>& hay, std::span<const float> needl
 
 void check_capture(AudioBackend backend, const std::string& client_name) {
   if (jali::test::skip_without_jack()) return;
-  const AudioClip clip = read_audio_file(std::string(JALI_TEST_DATA) + "/corpus/human_alsa_front_left.wav");
+  const AudioClip clip = jali::test::corpus_clip("human_alsa_front_left");
   JackPlayer player(clip.samples);
   REQUIRE(player.ok());
   REQUIRE(player.rate() == clip.sample_rate);

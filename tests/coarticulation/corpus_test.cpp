@@ -16,6 +16,7 @@
 #include "coarticulation/function_words.h"
 #include "coarticulation/notation.h"
 #include "coarticulation/offline_render.h"
+#include "support/test_data.h"
 
 using namespace jali;
 
@@ -55,7 +56,7 @@ std::vector<Interval> read_tier(const std::string& path, const std::string& tier
 }
 
 std::vector<PhonemeEvent> events_of(const std::string& name) {
-  const std::string path = std::string(JALI_TEST_DATA) + "/corpus/" + name + ".TextGrid";
+  const std::string path = jali::test::corpus(name + ".TextGrid");
   const auto words = read_tier(path, "words");
   const auto phones = read_tier(path, "phones");
   REQUIRE(!phones.empty());

@@ -54,6 +54,7 @@
 #include <vector>
 
 #include "support/jack_player.h"
+#include "support/corpus_utterance.h"
 #include "support/jack_server.h"
 #include "runtime/audio/devices.h"
 #include "runtime/formats/audio_file.h"
@@ -187,9 +188,9 @@ void print_diff(const char* backend, const char* what, const FrameDiff& d) {
 void check_live_frames(audio::AudioBackend backend, const std::string& client_name) {
   if (jali::test::skip_without_jack()) return;
   const char* name = backend == audio::AudioBackend::PortAudio ? "portaudio" : "rtaudio";
-  const std::string base = std::string(JALI_TEST_DATA) + "/corpus/" + kUtterance;
-  const AudioClip clip = read_audio_file(base + ".wav");
-  const AlignedSpeech speech = read_phoneme_file(base + ".TextGrid");
+  const jali::test::Utterance u = jali::test::load_utterance(kUtterance);
+  const AudioClip& clip = u.clip;
+  const AlignedSpeech& speech = u.speech;
   const int rate = clip.sample_rate;
   const auto file_first_nonzero = static_cast<std::size_t>(
       std::find_if(clip.samples.begin(), clip.samples.end(), [](float x) { return x != 0.0f; }) - clip.samples.begin());

@@ -12,7 +12,7 @@
 
 #include "support/engine_test_support.h"
 #include "net/frame_encoder.h"
-#include "support/net_test_support.h"
+#include "support/child_process.h"
 #include "net/osc_reader.h"
 
 using namespace jali;
@@ -75,7 +75,7 @@ TEST_CASE("a latency control is announced before the first frame released under 
   push_until(e.input(0), audio, pos, audio.size() / 3);
   const std::uint64_t before = e.stats().streams.at(0).frames;
   REQUIRE(e.input(0).push_control(engine::StreamControl::latency(0.4)));
-  REQUIRE(net::test::eventually([&] { return e.stats().streams.at(0).controls_applied == 1; }));
+  REQUIRE(test::eventually([&] { return e.stats().streams.at(0).controls_applied == 1; }));
   push_until(e.input(0), audio, pos, audio.size());
   e.input(0).end_of_input(rt::steady_now_ns());
   REQUIRE(e.wait_finished(30s));

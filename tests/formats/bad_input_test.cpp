@@ -200,6 +200,6 @@ TEST_CASE("JSON lines: bad JSON, missing fields, wrong types, order, labels, wor
 TEST_CASE("files that are neither format, and missing files", "[sources][bad]") {
   CHECK_THROWS_WITH(read_phoneme_file(test::bad("does_not_exist.TextGrid")),
                     Catch::Contains("no such file"));
-  CHECK_THROWS_WITH(read_phoneme_file(std::string(JALI_TEST_DATA) + "/corpus/espeak_bilabial.txt"),
+  CHECK_THROWS_WITH(read_phoneme_file(jali::test::corpus("espeak_bilabial.txt")),
                     Catch::Contains("expected a Praat TextGrid") && Catch::Contains("found neither"));
 }

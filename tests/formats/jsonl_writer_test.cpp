@@ -2,8 +2,6 @@
 // speech they were given, through the file reader every --phonemes option uses.
 #include <catch2/catch.hpp>
 
-#include <unistd.h>
-
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -15,24 +13,19 @@
 #include "runtime/formats/phoneme_events_jsonl_writer.h"
 #include "runtime/formats/phoneme_file.h"
 #include "runtime/formats/textgrid_reader.h"
+#include "support/scratch_dir.h"
 #include "test_helpers.h"
 
 using namespace jali;
 
 namespace {
 
-std::filesystem::path temp_file(const std::string& name) {
-  return std::filesystem::temp_directory_path() /
-         ("jali-jsonl-writer-" + std::to_string(::getpid()) + "-" + name);
-}
-
 // Writes `text` to a file and reads it back as any --phonemes file is read.
 AlignedSpeech through_file(const std::string& text, const std::string& name) {
-  const auto path = temp_file(name);
+  const test::ScratchDir scratch("jsonl-writer");
+  const auto path = scratch.path() / name;
   write_output(path.string(), text);
-  AlignedSpeech back = read_phoneme_file(path.string());
-  std::filesystem::remove(path);
-  return back;
+  return read_phoneme_file(path.string());
 }
 
 }  // namespace

@@ -44,7 +44,7 @@ Outcome run(Parse&& parse, const std::string& text) {
 }  // namespace
 
 TEST_CASE("a TextGrid cut at any byte is refused", "[sources][robustness]") {
-  const std::string text = test::slurp(test::corpus("espeak_bilabial.TextGrid"));
+  const std::string text = test::read_file(test::corpus("espeak_bilabial.TextGrid"));
   const std::size_t last = text.find_last_not_of(" \n");
   auto parse = [](const std::string& t) { return parse_textgrid(t, "cut"); };
   int refused = 0;
@@ -59,9 +59,9 @@ TEST_CASE("a TextGrid cut at any byte is refused", "[sources][robustness]") {
 
 TEST_CASE("corrupted bytes in TextGrid, UTF-16 and JSON lines: a valid result or InputError",
           "[sources][robustness]") {
-  const std::string tg = test::slurp(test::corpus("festival_slt_question.TextGrid"));
-  const std::string utf16 = test::slurp(test::variant("espeak_bilabial.ipa.utf16le.TextGrid"));
-  const std::string jl = test::slurp(test::variant("espeak_bilabial.jsonl"));
+  const std::string tg = test::read_file(test::corpus("festival_slt_question.TextGrid"));
+  const std::string utf16 = test::read_file(test::variant("espeak_bilabial.ipa.utf16le.TextGrid"));
+  const std::string jl = test::read_file(test::variant("espeak_bilabial.jsonl"));
   std::mt19937 rng(20161);  // fixed seed: the same corruptions every run
   const char alphabet[] = "0123456789.-=\"<>!\n \tabcxyzAH\xC9\xFF\x00";
   int parsed = 0, refused = 0;

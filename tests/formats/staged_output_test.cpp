@@ -20,19 +20,13 @@
 #include "runtime/formats/audio_file.h"
 #include "runtime/formats/staged_file.h"
 #include "runtime/formats/wav_writer.h"
+#include "support/scratch_dir.h"
 #include "test_helpers.h"
 
 using namespace jali;
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("jali-staged-" + std::to_string(::getpid()) + "-" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 // The names in `dir`, so a check can say what was left behind.
 std::vector<std::string> entries(const fs::path& dir) {
@@ -53,7 +47,8 @@ std::vector<float> tone(std::size_t n, int rate) {
 
 TEST_CASE("a StagedFile shows nothing until committed, and leaves nothing when abandoned",
           "[sources][staged]") {
-  const fs::path dir = fresh_dir("abandon");
+  const jali::test::ScratchDir scratch("staged-abandon");
+  const fs::path& dir = scratch.path();
   const fs::path target = dir / "out.txt";
   {
     StagedFile f(target.string());
@@ -67,13 +62,14 @@ TEST_CASE("a StagedFile shows nothing until committed, and leaves nothing when a
     f.append("all of it");
     f.commit();
   }
-  CHECK(test::slurp(target.string()) == "all of it");
+  CHECK(test::read_file(target.string()) == "all of it");
   CHECK(entries(dir) == std::vector<std::string>{"out.txt"});
   fs::remove_all(dir);
 }
 
 TEST_CASE("a StagedFile that cannot be moved into place leaves no temporary", "[sources][staged]") {
-  const fs::path dir = fresh_dir("blocked");
+  const jali::test::ScratchDir scratch("staged-blocked");
+  const fs::path& dir = scratch.path();
   const fs::path target = dir / "out.txt";
   fs::create_directories(target / "occupied");  // a non-empty directory: rename() refuses it
   {
@@ -87,7 +83,8 @@ TEST_CASE("a StagedFile that cannot be moved into place leaves no temporary", "[
 }
 
 TEST_CASE("write_wav_file writes a 16-bit WAV that reads back", "[sources][staged][wav]") {
-  const fs::path dir = fresh_dir("wav");
+  const jali::test::ScratchDir scratch("staged-wav");
+  const fs::path& dir = scratch.path();
   const fs::path target = dir / "say.wav";
   const std::vector<float> samples = tone(22050, 22050);
   write_wav_file(target.string(), samples, 22050);
@@ -104,7 +101,8 @@ TEST_CASE("write_wav_file writes a 16-bit WAV that reads back", "[sources][stage
 TEST_CASE("a failed WAV write leaves no temporary and no half file", "[sources][staged][wav]") {
   const std::vector<float> samples = tone(4096, 22050);
   SECTION("the target cannot be replaced") {
-    const fs::path dir = fresh_dir("wav-blocked");
+    const jali::test::ScratchDir scratch("staged-wav-blocked");
+    const fs::path& dir = scratch.path();
     const fs::path target = dir / "say.wav";
     fs::create_directories(target / "occupied");
     CHECK_THROWS_AS(write_wav_file(target.string(), samples, 22050), InputError);
@@ -113,16 +111,18 @@ TEST_CASE("a failed WAV write leaves no temporary and no half file", "[sources][
     fs::remove_all(dir);
   }
   SECTION("the audio cannot be encoded: an earlier file stays as it was") {
-    const fs::path dir = fresh_dir("wav-encode");
+    const jali::test::ScratchDir scratch("staged-wav-encode");
+    const fs::path& dir = scratch.path();
     const fs::path target = dir / "say.wav";
     std::ofstream(target) << "earlier";
     CHECK_THROWS_AS(write_wav_file(target.string(), samples, 0), InputError);
     CHECK(entries(dir) == std::vector<std::string>{"say.wav"});
-    CHECK(test::slurp(target.string()) == "earlier");
+    CHECK(test::read_file(target.string()) == "earlier");
     fs::remove_all(dir);
   }
   SECTION("the folder does not exist") {
-    const fs::path dir = fresh_dir("wav-missing");
+    const jali::test::ScratchDir scratch("staged-wav-missing");
+    const fs::path& dir = scratch.path();
     CHECK_THROWS_AS(write_wav_file((dir / "no" / "say.wav").string(), samples, 22050), InputError);
     CHECK(entries(dir).empty());
     fs::remove_all(dir);
@@ -131,7 +131,8 @@ TEST_CASE("a failed WAV write leaves no temporary and no half file", "[sources][
 
 TEST_CASE("a special file (a FIFO here, /dev/null alike) is written in place, never replaced",
           "[sources][staged]") {
-  const fs::path dir = fresh_dir("fifo");
+  const jali::test::ScratchDir scratch("staged-fifo");
+  const fs::path& dir = scratch.path();
   const fs::path fifo = dir / "out.fifo";
   REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
   std::string received;
@@ -149,11 +150,11 @@ TEST_CASE("a special file (a FIFO here, /dev/null alike) is written in place, ne
   CHECK(received == "t,ja,li\n0.000,0.5,0.5\n");
   CHECK(fs::is_fifo(fifo));                                     // still the FIFO
   CHECK(entries(dir) == std::vector<std::string>{"out.fifo"});  // nothing staged beside it
-  fs::remove_all(dir);
 }
 
 TEST_CASE("a symbolic link stays a link, and an existing file keeps its permissions", "[sources][staged]") {
-  const fs::path dir = fresh_dir("link");
+  const jali::test::ScratchDir scratch("staged-link");
+  const fs::path& dir = scratch.path();
   const fs::path target = dir / "frames.csv", link = dir / "latest.csv";
   { std::ofstream(target) << "old\n"; }
   fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write);  // 0600
@@ -164,14 +165,14 @@ TEST_CASE("a symbolic link stays a link, and an existing file keeps its permissi
     out.commit();
   }
   CHECK(fs::is_symlink(link));
-  CHECK(test::slurp(target) == "new\n");
+  CHECK(test::read_file(target.string()) == "new\n");
   CHECK((fs::status(target).permissions() & fs::perms::all) == (fs::perms::owner_read | fs::perms::owner_write));
   CHECK(entries(dir) == std::vector<std::string>{"frames.csv", "latest.csv"});
-  fs::remove_all(dir);
 }
 
 TEST_CASE("after a failed write nothing is committed: the previous file stays as it was", "[sources][staged]") {
-  const fs::path dir = fresh_dir("failed");
+  const jali::test::ScratchDir scratch("staged-failed");
+  const fs::path& dir = scratch.path();
   const fs::path target = dir / "frames.csv";
   { std::ofstream(target) << "the previous output\n"; }
   // A file size limit makes the writes fail as a full disk would (EFBIG instead of ENOSPC).
@@ -189,7 +190,7 @@ TEST_CASE("after a failed write nothing is committed: the previous file stays as
     CHECK_THROWS_WITH(out.commit(), Catch::Contains("an earlier write failed"));
   }
   REQUIRE(::setrlimit(RLIMIT_FSIZE, &old_limit) == 0);
-  CHECK(test::slurp(target) == "the previous output\n");
+  CHECK(test::read_file(target.string()) == "the previous output\n");
   CHECK(entries(dir) == std::vector<std::string>{"frames.csv"});  // no temporary left
   // A device that fails its writes (/dev/full) is written in place, and stays a device.
   if (fs::exists("/dev/full")) {
@@ -198,5 +199,4 @@ TEST_CASE("after a failed write nothing is committed: the previous file stays as
     CHECK_THROWS_AS(full.commit(), InputError);
     CHECK(fs::is_character_file("/dev/full"));
   }
-  fs::remove_all(dir);
 }

@@ -1,31 +1,22 @@
 #pragma once
-// Small helpers shared by the tests of runtime/formats: read corpus side files independently
-// of the code under test.
-#include <fstream>
+// Small helpers shared by the tests of runtime/formats: the bad inputs (tests/data/bad), the
+// valid variants of one alignment (tests/formats/data), and corpus side files read
+// independently of the code under test.
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "support/files.h"
+#include "support/test_data.h"
+
 namespace jali::test {
 
-inline std::string corpus(const std::string& name) {
-  return std::string(JALI_TEST_DATA) + "/corpus/" + name;
-}
-inline std::string bad(const std::string& name) { return std::string(JALI_TEST_DATA) + "/bad/" + name; }
-inline std::string variant(const std::string& name) {
-  return std::string(JALI_TEST_DATA) + "/../formats/data/" + name;
-}
-
-inline std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+inline std::string bad(const std::string& name) { return test_data("bad/" + name); }
+inline std::string variant(const std::string& name) { return test_data("../formats/data/" + name); }
 
 // 1-based number of the first line of `path` (UTF-8) that contains `needle`, 0 if none.
 inline long line_of(const std::string& path, const std::string& needle, int occurrence = 1) {
-  std::istringstream in(slurp(path));
+  std::istringstream in(read_file(path));
   std::string line;
   long n = 0;
   while (std::getline(in, line)) {
@@ -41,7 +32,7 @@ struct NativeRow {
 };
 
 inline std::vector<NativeRow> native_rows(const std::string& name) {
-  std::istringstream in(slurp(corpus(name + ".native.tsv")));
+  std::istringstream in(read_file(corpus(name + ".native.tsv")));
   std::string line;
   std::vector<NativeRow> rows;
   std::getline(in, line);  // header
@@ -57,7 +48,7 @@ inline std::vector<NativeRow> native_rows(const std::string& name) {
 
 // The words of a corpus transcript NAME.txt, lowercased, punctuation removed.
 inline std::vector<std::string> transcript_words(const std::string& name) {
-  std::istringstream in(slurp(corpus(name + ".txt")));
+  std::istringstream in(read_file(corpus(name + ".txt")));
   std::vector<std::string> words;
   std::string w;
   while (in >> w) {

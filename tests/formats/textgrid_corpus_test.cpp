@@ -20,7 +20,7 @@ const char* const kCorpus[] = {"espeak_bilabial",       "espeak_loud_emphatic",
 
 // The TextGrid's own xmax (line 5 of the long format), read without the code under test.
 double file_xmax(const std::string& name) {
-  const std::string text = test::slurp(test::corpus(name + ".TextGrid"));
+  const std::string text = test::read_file(test::corpus(name + ".TextGrid"));
   const auto at = text.find("xmax = ");
   return std::strtod(text.c_str() + at + 7, nullptr);
 }
@@ -140,7 +140,7 @@ TEST_CASE("secondary stress and leading/trailing pauses of the corpus", "[source
     const std::string path = test::corpus(std::string(name) + ".TextGrid");
     const AlignedSpeech a = read_textgrid_file(path);
     for (const PhonemeEvent& e : a.phonemes) secondary += e.stress == Stress::Secondary;
-    const std::string text = test::slurp(path);
+    const std::string text = test::read_file(path);
     for (auto at = text.find("2\"\n"); at != std::string::npos; at = text.find("2\"\n", at + 1))
       ++labelled_2;
   }

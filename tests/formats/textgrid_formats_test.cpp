@@ -64,9 +64,9 @@ TEST_CASE("long, short, BOM and UTF-16 versions of one TextGrid give identical r
 TEST_CASE("the structure parser tells the formats apart and keeps line numbers",
           "[sources][textgrid][formats]") {
   const TextGrid lng = parse_textgrid_structure(
-      test::slurp(test::corpus("espeak_bilabial.TextGrid")), "long");
+      test::read_file(test::corpus("espeak_bilabial.TextGrid")), "long");
   const TextGrid shrt = parse_textgrid_structure(
-      test::slurp(test::variant("espeak_bilabial.short.TextGrid")), "short");
+      test::read_file(test::variant("espeak_bilabial.short.TextGrid")), "short");
   CHECK(lng.format == TextGrid::Format::Long);
   CHECK(shrt.format == TextGrid::Format::Short);
   REQUIRE(lng.tiers.size() == 2);

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "coarticulation/notation.h"
-#include "support/net_test_support.h"
 #include "net/osc_listener.h"
 #include "runtime/formats/phoneme_events_jsonl.h"
+#include "support/child_process.h"
 
 using namespace jali;
 using namespace std::chrono_literals;
@@ -35,7 +35,7 @@ struct Recorder final : net::IngestSink {
 int oscsend(std::uint16_t port, const std::vector<std::string>& args) {
   std::vector<std::string> argv{"oscsend", "127.0.0.1", std::to_string(port)};
   argv.insert(argv.end(), args.begin(), args.end());
-  net::test::Child c(argv, net::test::temp_path("oscsend-stress"));
+  test::Child c(argv);
   return c.wait(5000ms);
 }
 
@@ -80,7 +80,7 @@ TEST_CASE("OSC /jali/phoneme applies a stated stress by the JSON-lines rule", "[
     REQUIRE(oscsend(port, {c.apple ? "/jali/phoneme/apple" : "/jali/phoneme", "isffi", "0", c.label, "1.0", "1.2",
                            std::to_string(c.stress)}) == 0);
     c.accepted ? ++accepted : ++refused;
-    REQUIRE(net::test::eventually([&] {
+    REQUIRE(test::eventually([&] {
       return listener.counters().phonemes == accepted && listener.counters().bad_values == refused;
     }));
     // JSON lines: the same label and stress.
@@ -106,7 +106,7 @@ TEST_CASE("OSC /jali/phoneme applies a stated stress by the JSON-lines rule", "[
   // -1 (or no stress argument) keeps the label's own: AH is AX, AH1 is UX with primary stress.
   REQUIRE(oscsend(port, {"/jali/phoneme", "isffi", "0", "AH", "1.0", "1.2", "-1"}) == 0);
   REQUIRE(oscsend(port, {"/jali/phoneme", "isff", "0", "AH1", "1.0", "1.2"}) == 0);
-  REQUIRE(net::test::eventually([&] { return listener.counters().phonemes == accepted + 2; }));
+  REQUIRE(test::eventually([&] { return listener.counters().phonemes == accepted + 2; }));
   std::lock_guard l(rec.mu);
   const auto n = rec.phonemes.size();
   CHECK(rec.phonemes[n - 2].event.phoneme == Phoneme::AX);

@@ -16,9 +16,10 @@
 
 #include "support/engine_test_support.h"
 #include "coarticulation/vocabulary/input_error.h"
-#include "support/net_test_support.h"
+#include "support/child_process.h"
 #include "net/ingest.h"
 #include "net/osc_writer.h"
+#include "net/udp_socket.h"
 #include "runtime/live/osc_ingest.h"
 #include "runtime/rt/wall_clock.h"
 
@@ -34,7 +35,7 @@ constexpr auto kAh = static_cast<std::size_t>(Viseme::Ah);
 int oscsend(std::uint16_t port, const std::vector<std::string>& args) {
   std::vector<std::string> argv{"oscsend", "127.0.0.1", std::to_string(port)};
   argv.insert(argv.end(), args.begin(), args.end());
-  net::test::Child c(argv, net::test::temp_path("oscsend_engine"));
+  test::Child c(argv);
   return c.wait(5000ms);
 }
 
@@ -145,7 +146,7 @@ TEST_CASE("oscsend phoneme events reach a running engine: MBP rises around the s
   REQUIRE(oscsend(run.port, {"/jali/phoneme/apple", "isff", "0", "%", "0.9", "1.4"}) == 0);
   REQUIRE(oscsend(run.port, {"/jali/phoneme", "isffiii", "0", "T", "1.4", "1.5", "-1", "1", "3"}) == 0);
   REQUIRE(oscsend(run.port, {"/jali/phoneme", "isff", "0", "sil", "1.5", "2.0"}) == 0);
-  REQUIRE(net::test::eventually([&] { return stream_stats(run.e).phonemes_queued == 6; }));
+  REQUIRE(test::eventually([&] { return stream_stats(run.e).phonemes_queued == 6; }));
   std::size_t pos = 0;
   run.finish(silence, pos);
 
@@ -205,7 +206,7 @@ TEST_CASE("oscsend JA/LI overrides take over the fields, release returns them, m
   for (const auto& p : u.speech.phonemes) run.e.input(0).push_phoneme(p, 0);
   std::size_t pos = 0;
   auto controls_applied = [&](std::uint64_t n) {
-    return net::test::eventually([&] { return stream_stats(run.e).controls_applied == n; });
+    return test::eventually([&] { return stream_stats(run.e).controls_applied == n; });
   };
   push_until(run.e.input(0), audio, pos, audio.size() / 4);
   const std::uint64_t k_override = frames_out(run.e);
@@ -318,7 +319,7 @@ TEST_CASE("an oscsend latency change neither re-emits nor skips frames", "[osc_i
   CHECK(before == released_frames(pos, rate, 0.1));
   // Longer look-ahead: nothing more comes out until the audio reaches t_k + 0.4 s.
   REQUIRE(oscsend(run.port, {"/jali/control/latency", "if", "0", "400"}) == 0);
-  REQUIRE(net::test::eventually([&] { return stream_stats(run.e).controls_applied == 1; }));
+  REQUIRE(test::eventually([&] { return stream_stats(run.e).controls_applied == 1; }));
   CHECK(stream_stats(run.e).latency_seconds == Approx(0.4));
   CHECK(frames_out(run.e) == before);
   push_until(run.e.input(0), audio, pos, 2 * audio.size() / 3);
@@ -326,11 +327,11 @@ TEST_CASE("an oscsend latency change neither re-emits nor skips frames", "[osc_i
   CHECK(held == std::max(before, released_frames(pos, rate, static_cast<double>(0.4f))));
   // Zero look-ahead: every frame inside the audio so far comes out at once.
   REQUIRE(oscsend(run.port, {"/jali/control/latency", "if", "0", "0"}) == 0);
-  REQUIRE(net::test::eventually([&] { return stream_stats(run.e).controls_applied == 2; }));
+  REQUIRE(test::eventually([&] { return stream_stats(run.e).controls_applied == 2; }));
   // The control is counted when applied, the frames it releases a moment later in the same
   // service (a TSan run read 50 of 74 in between): wait for them, then none more than expected.
   const std::uint64_t expected_burst = released_frames(pos, rate, 0.0);
-  CHECK(net::test::eventually([&] { return frames_out(run.e) >= expected_burst; }));
+  CHECK(test::eventually([&] { return frames_out(run.e) >= expected_burst; }));
   const std::uint64_t burst = frames_out(run.e);
   CHECK(burst == expected_burst);
   run.finish(audio, pos);
@@ -355,8 +356,8 @@ TEST_CASE("a wrong type tag and an unknown stream change nothing and move their 
   REQUIRE(oscsend(run.port, {"/jali/control/ja", "is", "0", "high"}) == 0);         // wrong type tag
   REQUIRE(oscsend(run.port, {"/jali/control/ja", "if", "7", "0.9"}) == 0);          // no stream 7
   REQUIRE(oscsend(run.port, {"/jali/phoneme", "isff", "3", "M", "0", "0.1"}) == 0);  // no stream 3
-  REQUIRE(net::test::eventually([&] { return run.ingest.stats().packets == 3; }));
-  REQUIRE(net::test::eventually([&] { return run.ingest.stats().unknown_stream == 2; }));
+  REQUIRE(test::eventually([&] { return run.ingest.stats().packets == 3; }));
+  REQUIRE(test::eventually([&] { return run.ingest.stats().unknown_stream == 2; }));
   std::size_t pos = 0;
   run.finish(silence, pos);
   const auto s = run.ingest.stats();
@@ -407,7 +408,7 @@ TEST_CASE("OSC ingest bound to 127.0.0.1 does not receive a packet sent to anoth
   CHECK(stream_stats(run.e).controls_queued == 0);
   // The same packet to the listening address arrives (the one above was not lost by chance).
   sock.send_to(w.packet(), net::parse_endpoint("127.0.0.1:" + std::to_string(run.port)));
-  REQUIRE(net::test::eventually([&] { return stream_stats(run.e).controls_applied == 1; }));
+  REQUIRE(test::eventually([&] { return stream_stats(run.e).controls_applied == 1; }));
   // The listener counts a control after handing it to the stream, so the worker may apply it
   // first: read the ingest's count once the listener has stopped (its last count is then in).
   run.ingest.stop();
@@ -465,7 +466,7 @@ TEST_CASE("live control setters refuse values out of range and change nothing", 
   run.e.start();
   REQUIRE(run.e.input(0).push_control(engine::StreamControl::jaw(1.5f)));
   REQUIRE(run.e.input(0).push_control(engine::StreamControl::latency(-1.0)));
-  REQUIRE(net::test::eventually([&] { return stream_stats(run.e).controls_rejected == 2; }));
+  REQUIRE(test::eventually([&] { return stream_stats(run.e).controls_rejected == 2; }));
   std::size_t pos = 0;
   run.finish_input(silence, pos);
   run.e.stop();
@@ -495,7 +496,7 @@ TEST_CASE("OSC ingest listens on IPv6 loopback when told to", "[osc_ingest]") {
   w.begin_message("/jali/control/mute", "iT"), w.add_int32(0), w.end_message();
   net::UdpSocket sock = net::UdpSocket::for_sending(AF_INET6);
   sock.send_to(w.packet(), net::parse_endpoint("[::1]:" + std::to_string(run->port)));
-  REQUIRE(net::test::eventually([&] { return stream_stats(run->e).muted; }));
+  REQUIRE(test::eventually([&] { return stream_stats(run->e).muted; }));
   // Counted by the listener after the hand-over (the worker may have applied it already).
   run->ingest.stop();
   CHECK(run->ingest.stats().controls == 1);

@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "support/pocketsphinx_test_corpus.h"
-#include "runtime/formats/audio_file.h"
 #include "runtime/live/recognizer_feed.h"
 
 using namespace jali;
@@ -39,14 +38,10 @@ struct Collector {
   }
 };
 
-AudioClip corpus_clip(const std::string& name) {
-  return read_audio_file(jali::test::corpus_dir() + "/" + name + ".wav");
-}
-
 }  // namespace
 
 TEST_CASE("recognizer feed, paced in real time, pushes the offline recognition's events", "[speech][recognizer][feed]") {
-  const AudioClip clip = corpus_clip("flite_slt_fricative");
+  const AudioClip clip = jali::test::corpus_clip("flite_slt_fricative");
   const std::size_t block = 256;
   std::vector<TimedPhonemeEvent> offline;
   recognize_clip(clip, RecognizerConfig{}, block, &offline);
@@ -100,7 +95,7 @@ TEST_CASE("recognizer feed, paced in real time, pushes the offline recognition's
 
 TEST_CASE("recognizer feed decodes a jump in first_sample as silence: later events keep their place",
           "[speech][recognizer][feed]") {
-  const AudioClip clip = corpus_clip("espeak_bilabial");
+  const AudioClip clip = jali::test::corpus_clip("espeak_bilabial");
   RecognizerFeedConfig config;
   config.recognizer.sample_rate = clip.sample_rate;
   Collector got;
@@ -130,7 +125,7 @@ TEST_CASE("recognizer feed decodes a jump in first_sample as silence: later even
 }
 
 TEST_CASE("recognizer feed: a full ring drops whole blocks and counts them, stop() abandons", "[speech][recognizer][feed]") {
-  const AudioClip clip = corpus_clip("espeak_bilabial");
+  const AudioClip clip = jali::test::corpus_clip("espeak_bilabial");
   RecognizerFeedConfig config;
   config.recognizer.sample_rate = clip.sample_rate;
   config.ring_seconds = 0.1;  // the thread is not started yet: only ~0.1 s fits

@@ -11,12 +11,12 @@
 #include "analysis/jali_estimator.h"
 #include "coarticulation/vocabulary/phoneme_classes.h"
 #include "runtime/pipeline/analysis_tables.h"
-#include "runtime/formats/audio_file.h"
+#include "support/corpus_utterance.h"
 
 namespace {
 
 std::vector<float> speech_seconds(const std::string& id, double seconds, int* rate) {
-  const jali::AudioClip clip = jali::read_audio_file(std::string(JALI_TEST_DATA) + "/corpus/" + id + ".wav");
+  const jali::AudioClip clip = jali::test::corpus_clip(id);
   *rate = clip.sample_rate;
   std::vector<float> x;
   const auto n = static_cast<std::size_t>(seconds * clip.sample_rate);

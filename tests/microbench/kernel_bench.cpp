@@ -20,7 +20,7 @@
 #include "analysis/pitch_candidates.h"
 #include "analysis/pitch_path.h"
 #include "analysis/streaming_intensity.h"
-#include "runtime/formats/audio_file.h"
+#include "support/corpus_utterance.h"
 
 namespace {
 
@@ -41,7 +41,7 @@ struct At48k {
 
 const std::vector<float>& speech() {
   static const std::vector<float> x =
-      jali::read_audio_file(std::string(JALI_TEST_DATA) + "/corpus/human_alsa_front_left.wav").samples;
+      jali::test::corpus_clip("human_alsa_front_left").samples;
   return x;
 }
 

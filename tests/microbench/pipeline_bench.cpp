@@ -19,14 +19,14 @@
 #include "tools/bench/bench_material.h"
 #include "runtime/rt/latency_histogram.h"
 #include "runtime/formats/phoneme_file.h"
+#include "support/test_data.h"
 #include "runtime/pipeline/voice_pipeline.h"
 
 namespace {
 
-const std::string kCorpus = std::string(JALI_TEST_DATA) + "/corpus/";
 
 const jali::AlignedSpeech& speech() {
-  static const jali::AlignedSpeech s = jali::read_phoneme_file(kCorpus + "human_alsa_front_left.TextGrid");
+  static const jali::AlignedSpeech s = jali::read_phoneme_file(jali::test::corpus("human_alsa_front_left.TextGrid"));
   return s;
 }
 
@@ -99,8 +99,8 @@ BENCHMARK(BM_SamplerFrame)->Unit(benchmark::kMicrosecond);
 // The whole per-frame path of one voice: 800 samples of 48 kHz audio (1/60 s), the phonemes
 // due, the frame pulled. L = 40 ms, running statistics (what a stream runs).
 void BM_PipelineFrame48k(benchmark::State& state) {
-  const auto m = jali::bench::load_material(kCorpus + "human_alsa_front_left.wav",
-                                            kCorpus + "human_alsa_front_left.TextGrid", 48000, 10.0);
+  const auto m = jali::bench::load_material(jali::test::corpus("human_alsa_front_left.wav"),
+                                            jali::test::corpus("human_alsa_front_left.TextGrid"), 48000, 10.0);
   jali::PipelineConfig config;
   config.sample_rate = 48000;
   config.fps = 60.0;
@@ -157,8 +157,8 @@ inline void step(RoundRobinVoice& voice, const jali::bench::BenchMaterial& m, st
 // a stream, for the whole pipeline (BM_AnalysisRoundRobin48k: the analysis alone).
 void BM_PipelineRoundRobin48k(benchmark::State& state) {
   const auto voices = static_cast<std::size_t>(state.range(0));
-  const auto m = jali::bench::load_material(kCorpus + "human_alsa_front_left.wav",
-                                            kCorpus + "human_alsa_front_left.TextGrid", 48000, 10.0);
+  const auto m = jali::bench::load_material(jali::test::corpus("human_alsa_front_left.wav"),
+                                            jali::test::corpus("human_alsa_front_left.TextGrid"), 48000, 10.0);
   constexpr std::size_t kBlock = 256;
   const std::size_t usable = m.clip.samples.size() / kBlock * kBlock;
   jali::PipelineConfig config;

@@ -8,7 +8,7 @@
 #include "net/ingest.h"
 #include "net/osc_listener.h"
 #include "net/osc_writer.h"
-#include "support/net_test_support.h"
+#include "support/child_process.h"
 
 using namespace jali;
 using namespace jali::net;
@@ -44,7 +44,7 @@ struct Packet {
 int oscsend(const std::string& host, std::uint16_t port, const std::vector<std::string>& args) {
   std::vector<std::string> argv{"oscsend", host, std::to_string(port)};
   argv.insert(argv.end(), args.begin(), args.end());
-  test::Child c(argv, test::temp_path("oscsend"));
+  test::Child c(argv);
   return c.wait(5000ms);
 }
 

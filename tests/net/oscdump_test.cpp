@@ -11,6 +11,8 @@
 #include "runtime/sinks/publisher.h"
 #include "runtime/rt/wall_clock.h"
 #include "net/retarget_map.h"
+#include "support/child_process.h"
+#include "support/files.h"
 #include "support/net_test_support.h"
 
 using namespace jali;
@@ -52,7 +54,7 @@ std::string unquote(const std::string& s) {
 std::vector<DumpLine> capture(const std::string& profile, int frames, std::int64_t& first_present_ns,
                               std::int64_t spacing_ns) {
   const std::uint16_t port = test::free_port();
-  test::Child dump({"oscdump", "-L", std::to_string(port)}, test::temp_path("oscdump_" + profile));
+  test::Child dump({"oscdump", "-L", std::to_string(port)});
   REQUIRE(dump.started());
   // Readiness: probe until oscdump prints a probe message.
   {

@@ -18,9 +18,12 @@
 #include "runtime/sinks/jsonl_sink.h"
 #include "runtime/sinks/memory_sink.h"
 #include "runtime/sinks/sink_runner.h"
+#include "support/files.h"
+#include "support/scratch_dir.h"
 
 using namespace jali;
 using namespace jali::sinks;
+using jali::test::read_file;
 
 namespace {
 
@@ -38,20 +41,6 @@ Frame make_frame(std::uint32_t stream, std::uint64_t index) {
   f.present_ns = 3000 + static_cast<std::int64_t>(index);
   f.latency_us = 40000;
   return f;
-}
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::filesystem::path temp_dir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("jali_engine_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
 }
 
 // A sink whose write() blocks until released: a stalled network peer or disk.
@@ -197,7 +186,8 @@ TEST_CASE("sink runner refuses bad sizes", "[engine][sinks]") {
 
 TEST_CASE("CSV sink writes per stream exactly what the offline exporter writes, atomically",
           "[engine][sinks][csv]") {
-  const auto dir = temp_dir("csv");
+  const jali::test::ScratchDir scratch("sinks-csv");
+  const auto& dir = scratch.path();
   const auto p0 = dir / "a.csv";
   const auto p1 = dir / "b.csv";
   std::vector<Frame> s0, s1, mixed;
@@ -214,14 +204,15 @@ TEST_CASE("CSV sink writes per stream exactly what the offline exporter writes, 
     CHECK_FALSE(std::filesystem::exists(p0));  // nothing visible before the commit
     sink.close();
   }
-  CHECK(slurp(p0) == frames_to_csv(s0));
-  CHECK(slurp(p1) == frames_to_csv(s1));
+  CHECK(read_file(p0) == frames_to_csv(s0));
+  CHECK(read_file(p1) == frames_to_csv(s1));
   CHECK(std::distance(std::filesystem::directory_iterator(dir), {}) == 2);  // no temp file left
   std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("a CSV sink that is never closed leaves no file behind", "[engine][sinks][csv][fault]") {
-  const auto dir = temp_dir("csv_abort");
+  const jali::test::ScratchDir scratch("sinks-csv-abort");
+  const auto& dir = scratch.path();
   {
     CsvSink sink({{0u, (dir / "x.csv").string()}});
     std::vector<Frame> f{make_frame(0, 0)};
@@ -240,7 +231,8 @@ TEST_CASE("per-stream CSV paths", "[engine][sinks][csv]") {
 }
 
 TEST_CASE("JSON-lines sink writes one parseable object per frame with every field", "[engine][sinks][jsonl]") {
-  const auto dir = temp_dir("jsonl");
+  const jali::test::ScratchDir scratch("sinks-jsonl");
+  const auto& dir = scratch.path();
   const auto path = dir / "f.jsonl";
   {
     JsonLinesSink sink(path.string());

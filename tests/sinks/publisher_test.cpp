@@ -2,11 +2,14 @@
 // line's destination options, and counters.
 #include <catch2/catch.hpp>
 
+#include <fstream>
+
 #include "net/destinations.h"
 #include "runtime/sinks/publisher.h"
 #include "runtime/rt/wall_clock.h"
 #include "net/stream_monitor.h"
 #include "support/net_test_support.h"
+#include "support/scratch_dir.h"
 #include "coarticulation/vocabulary/input_error.h"
 
 using namespace jali;
@@ -85,7 +88,8 @@ TEST_CASE("destination options: pairing, default ports, maps and clear errors", 
   CHECK(destinations_from_options({"9001"}, {}, {})[0].endpoint.to_string() == "127.0.0.1:9001");
   CHECK(destinations_from_options({"127.0.0.1"}, {}, {})[0].endpoint.port() == kNativeDefaultPort);
 
-  const std::string map = test::temp_path("user.map");
+  const test::ScratchDir scratch("user-map");
+  const std::string map = (scratch.path() / "user.map").string();
   {
     std::ofstream out(map);
     out << "# my rig\nMouthOpen = jaw\nLipsTogether = MBP\n";

@@ -78,7 +78,7 @@ TEST_CASE("alignment: corpus transcripts through espeak-ng G2P", "[speech][align
   std::printf("%-26s %4s %8s %8s %8s %7s\n", "utterance", "n", "MAE", "bias", "max", "<=20ms");
   Figures synthetic;
   for (const auto& u : corpus) {
-    std::ifstream txt(jali::test::corpus_dir() + "/" + u.name + ".txt");
+    std::ifstream txt(jali::test::corpus(u.name + ".txt"));
     std::string text;
     std::getline(txt, text);
     const AlignedSpeech hyp = align_text(u.clip, text);
@@ -101,7 +101,7 @@ TEST_CASE("alignment: corpus transcripts through espeak-ng G2P", "[speech][align
 }
 
 TEST_CASE("alignment: bad input is refused with a clear error", "[speech][alignment]") {
-  const AudioClip clip = read_audio_file(jali::test::corpus_dir() + "/human_alsa_front_left.wav");
+  const AudioClip clip = jali::test::corpus_clip("human_alsa_front_left");
   CHECK_THROWS_AS(align_phonemes(clip, std::vector<AlignmentWord>{}), std::invalid_argument);
   CHECK_THROWS_AS(align_phonemes(clip, std::vector<AlignmentWord>{{"uh", {}, false}}), std::invalid_argument);
   AlignmentConfig missing;

@@ -9,11 +9,12 @@
 #include "coarticulation/vocabulary/input_error.h"
 #include "runtime/speech/cloud_tts_relay.h"
 #include "runtime/speech/cloud_tts_viseme_tables.h"
+#include "support/test_data.h"
 
 using namespace jali;
 
 namespace {
-const std::string kData = std::string(JALI_TEST_DATA) + "/cloud_tts/";
+const std::string kData = jali::test::test_data("cloud_tts/");
 // The bilabial starts of the corpus sentence (espeak_bilabial.TextGrid, rounded to ms).
 const std::vector<double> kBilabialStarts = {0.0,   0.181, 0.265, 0.536, 0.652, 0.838,
                                              0.933, 1.069, 1.144, 1.492};

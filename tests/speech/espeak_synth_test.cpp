@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "coarticulation/vocabulary/phoneme_classes.h"
-#include "runtime/formats/audio_file.h"
+#include "support/corpus_utterance.h"
 #include "coarticulation/vocabulary/input_error.h"
 #include "runtime/formats/phoneme_file.h"
 #include "runtime/speech/espeak_session.h"
@@ -16,7 +16,6 @@
 using namespace jali;
 
 namespace {
-const std::string kCorpus = std::string(JALI_TEST_DATA) + "/corpus/";
 
 std::vector<Phoneme> spoken(const AlignedSpeech& s) {
   std::vector<Phoneme> v;
@@ -41,7 +40,7 @@ TEST_CASE("synth: the corpus sentence, sample for sample, with espeak-ng's phone
   // The corpus tool gave espeak-ng the line with its newline, rate 175, pitch 50, range 50,
   // amplitude 100, word gap 0: our defaults.
   const auto s = synthesize("Bob bought my mom a pumpkin pie.\n");
-  const AudioClip wav = read_audio_file(kCorpus + "espeak_bilabial.wav");
+  const AudioClip wav = jali::test::corpus_clip("espeak_bilabial");
   CHECK(s.sample_rate == 22050);
   REQUIRE(s.samples.size() == wav.samples.size());
   double worst = 0;
@@ -50,7 +49,7 @@ TEST_CASE("synth: the corpus sentence, sample for sample, with espeak-ng's phone
   CHECK(worst <= 1.0 / 32768.0);
 
   // The same phonemes as the corpus TextGrid (made from the same synthesis).
-  const AlignedSpeech truth = read_phoneme_file(kCorpus + "espeak_bilabial.TextGrid");
+  const AlignedSpeech truth = read_phoneme_file(jali::test::corpus("espeak_bilabial.TextGrid"));
   CHECK(spoken(s.speech) == spoken(truth));
   check_contiguous(s);
   CHECK(s.speech.notation == "espeak");

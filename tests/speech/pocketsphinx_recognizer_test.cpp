@@ -96,7 +96,7 @@ TEST_CASE("recognizer: digital silence gives only pauses, covering the stream", 
 
 TEST_CASE("recognizer: a long stream restarts its search in pauses and stays contiguous",
           "[speech][recognizer]") {
-  const AudioClip speech = read_audio_file(jali::test::corpus_dir() + "/flite_slt_fricative.wav");
+  const AudioClip speech = jali::test::corpus_clip("flite_slt_fricative");
   RecognizerConfig config;
   config.sample_rate = speech.sample_rate;
   config.max_utterance_seconds = 3.0;
@@ -122,7 +122,7 @@ TEST_CASE("recognizer: a long stream restarts its search in pauses and stays con
 }
 
 TEST_CASE("recognizer: pocketsphinx prints nothing to stderr", "[speech][recognizer]") {
-  const AudioClip clip = read_audio_file(jali::test::corpus_dir() + "/human_alsa_front_left.wav");
+  const AudioClip clip = jali::test::corpus_clip("human_alsa_front_left");
   AlignedSpeech result;
   const std::string err = capture_stderr([&] { result = recognize_clip(clip, RecognizerConfig{}, 480); });
   CHECK(err.empty());
@@ -131,7 +131,7 @@ TEST_CASE("recognizer: pocketsphinx prints nothing to stderr", "[speech][recogni
 
 TEST_CASE("recognizer: tentative sets add the unstable tail and leave the final events unchanged",
           "[speech][recognizer]") {
-  const AudioClip clip = read_audio_file(jali::test::corpus_dir() + "/espeak_bilabial.wav");
+  const AudioClip clip = jali::test::corpus_clip("espeak_bilabial");
   const std::size_t block = static_cast<std::size_t>(clip.sample_rate / 100);
   RecognizerConfig plain;
   RecognizerConfig tentative;

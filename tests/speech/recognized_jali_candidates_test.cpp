@@ -5,8 +5,8 @@
 #include <catch2/catch.hpp>
 
 #include "analysis/jali_estimator.h"
-#include "runtime/formats/audio_file.h"
 #include "runtime/speech/pocketsphinx_recognizer.h"
+#include "support/corpus_utterance.h"
 
 using namespace jali;
 
@@ -81,7 +81,7 @@ TEST_CASE("a recognized vowel without a voiced frame gives no JA/LI key", "[spee
 }
 
 TEST_CASE("the recognizer's events say that their stress is not known", "[speech][recognizer][jali]") {
-  const AudioClip clip = read_audio_file(std::string(JALI_TEST_DATA) + "/corpus/human_alsa_front_left.wav");
+  const AudioClip clip = jali::test::corpus_clip("human_alsa_front_left");
   const AlignedSpeech s = speech::recognize_clip(clip, speech::RecognizerConfig{}, 480);
   REQUIRE(!s.phonemes.empty());
   for (const auto& e : s.phonemes) CHECK_FALSE(e.stress_known);

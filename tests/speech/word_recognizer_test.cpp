@@ -36,7 +36,7 @@ void require_contiguous(const AlignedSpeech& s, double duration) {
 
 TEST_CASE("word recognizer: words of the bilabial sentence with times, posteriors, pronunciations",
           "[speech][words]") {
-  const AudioClip clip = read_audio_file(test::corpus_dir() + "/festival_kal_bilabial.wav");
+  const AudioClip clip = test::corpus_clip("festival_kal_bilabial");
   WordRecognizer recognizer;
   CHECK(recognizer.vocabulary_size() > 9000);  // of the 10 000 most probable, those the dictionary has
   CHECK(recognizer.vocabulary_size() <= 10000);
@@ -121,7 +121,7 @@ TEST_CASE("speech from audio: contiguous aligned speech for every corpus file", 
 }
 
 TEST_CASE("speech from audio: the allphone source alone", "[speech][words]") {
-  const AudioClip clip = read_audio_file(test::corpus_dir() + "/flite_slt_fricative.wav");
+  const AudioClip clip = test::corpus_clip("flite_slt_fricative");
   AudioOnlyConfig config;
   config.source = AudioOnlySource::Phones;
   const SpeechFromAudio r = speech_from_audio(clip, config);
@@ -136,7 +136,7 @@ TEST_CASE("speech from audio: the allphone source alone", "[speech][words]") {
 }
 
 TEST_CASE("speech from audio: a missing model file is one clear error naming it", "[speech][words]") {
-  const AudioClip clip = read_audio_file(test::corpus_dir() + "/espeak_bilabial.wav");
+  const AudioClip clip = test::corpus_clip("espeak_bilabial");
   for (int missing = 0; missing < 3; ++missing) {
     AudioOnlyConfig config;
     std::string path;

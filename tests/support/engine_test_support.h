@@ -1,43 +1,23 @@
 #pragma once
-// Shared by the engine tests: the dev corpus, the offline reference (render_aligned_speech with running
-// statistics: what `jali render --stats running` computes), an engine run over file replay, audio
-// handed over in bursts, and frame comparisons.
+// Shared by the engine tests: the dev corpus (support/corpus_utterance.h), the offline reference
+// (render_aligned_speech with running statistics: what `jali render --stats running` computes),
+// an engine run over file replay, audio handed over in bursts, and frame comparisons.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <string>
 #include <vector>
 
-#include "runtime/formats/audio_file.h"
 #include "runtime/engine/engine.h"
 #include "runtime/engine/replay_feeder.h"
 #include "runtime/pipeline/offline_render.h"
 #include "runtime/rt/wall_clock.h"
 #include "runtime/sinks/memory_sink.h"
-#include "runtime/formats/phoneme_file.h"
+#include "support/corpus_utterance.h"
+#include "support/test_data.h"
 
 namespace jali::test {
-
-struct Utterance {
-  std::string name;
-  AudioClip clip;
-  AlignedSpeech speech;
-};
-
-inline std::vector<std::string> corpus_names() {
-  std::vector<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(JALI_TEST_DATA) + "/corpus"))
-    if (e.path().extension() == ".wav") names.push_back(e.path().stem().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-inline Utterance load_utterance(const std::string& name) {
-  const std::string base = std::string(JALI_TEST_DATA) + "/corpus/" + name;
-  return {name, read_audio_file(base + ".wav"), read_phoneme_file(base + ".TextGrid")};
-}
 
 // The offline reference frames (running statistics, as a stream computes them): what
 // `jali render --stats running` writes.

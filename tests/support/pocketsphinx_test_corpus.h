@@ -11,9 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "runtime/formats/audio_file.h"
-#include "coarticulation/vocabulary/aligned_speech.h"
-#include "runtime/formats/phoneme_file.h"
+#include "support/corpus_utterance.h"
+#include "support/test_data.h"
 
 namespace jali::test {
 
@@ -25,25 +24,18 @@ struct CorpusUtterance {
   bool synthetic() const { return name.rfind("human", 0) != 0; }
 };
 
-inline std::string corpus_dir() { return std::string(JALI_TEST_DATA) + "/corpus"; }
-
 inline long to_us(double s) { return std::lround(s * 1e6); }
 
 inline std::vector<CorpusUtterance> load_corpus() {
-  std::vector<std::string> names;
-  for (const auto& entry : std::filesystem::directory_iterator(corpus_dir()))
-    if (entry.path().extension() == ".wav") {
-      const auto stem = entry.path().stem().string();
-      if (std::filesystem::exists(corpus_dir() + "/" + stem + ".TextGrid")) names.push_back(stem);
-    }
-  std::sort(names.begin(), names.end());
   std::vector<CorpusUtterance> out;
-  for (const auto& n : names) {
+  for (const auto& n : corpus_names()) {
+    if (!std::filesystem::exists(corpus(n + ".TextGrid"))) continue;
+    Utterance loaded = load_utterance(n);
     CorpusUtterance u;
     u.name = n;
-    u.clip = read_audio_file(corpus_dir() + "/" + n + ".wav");
-    u.truth = read_phoneme_file(corpus_dir() + "/" + n + ".TextGrid");
-    std::ifstream tsv(corpus_dir() + "/" + n + ".native.tsv");
+    u.clip = std::move(loaded.clip);
+    u.truth = std::move(loaded.speech);
+    std::ifstream tsv(corpus(n + ".native.tsv"));
     std::string line;
     std::getline(tsv, line);  // header
     while (std::getline(tsv, line)) {

@@ -14,31 +14,17 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
-#include "support/analysis_test_data.h"
+#include "support/corpus_readers.h"
+#include "support/files.h"
+#include "support/jali_command.h"
+#include "support/scratch_dir.h"
+#include "support/test_data.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path scratch_dir() {
-  const fs::path d = fs::temp_directory_path() / ("jali_analyze_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-int run(const std::string& args, const fs::path& err) {
-  const std::string cmd = std::string(JALI_BINARY) + " analyze " + args + " 2>" + err.string();
-  return std::system(cmd.c_str());
-}
+using jali::test::read_file;
+using jali::test::run_jali;
 
 struct Row {
   double t, f0, db, hf;
@@ -76,34 +62,37 @@ void write_wav(const fs::path& p, const std::vector<float>& interleaved, int rat
   sf_close(f);
 }
 
-const std::string kCorpus = std::string(JALI_TEST_DATA) + "/corpus/";
+const std::string kCorpus = jali::test::corpus_dir() + "/";
 
 }  // namespace
 
 TEST_CASE("jali analyze writes the tsv contract", "[analysis][cli]") {
-  const fs::path d = scratch_dir();
+  const jali::test::ScratchDir scratch("analyze-tsv");
+  const fs::path& d = scratch.path();
   const fs::path out = d / "a.tsv";
-  REQUIRE(run(kCorpus + "human_alsa_front_left.wav -o " + out.string(), d / "err") == 0);
-  const std::string text = slurp(out);
+  REQUIRE(run_jali("analyze " + kCorpus + "human_alsa_front_left.wav -o " + out.string()).exit_code == 0);
+  const std::string text = read_file(out);
   CHECK(text.find("# hf band: 8000.0 - 20000.0 Hz") != std::string::npos);
   const auto r = rows(text);
   const auto ref = jali::test::read_praat_tsv(kCorpus + "human_alsa_front_left.praat.tsv");
   REQUIRE(r.size() == ref.size());
   for (std::size_t i = 0; i < r.size(); ++i) CHECK(r[i].t == Approx(0.01 * i).margin(1e-9));
 
-  REQUIRE(run(kCorpus + "espeak_bilabial.wav --step 0.005 --format json -o " + (d / "a.json").string(),
-              d / "err") == 0);
-  const std::string json = slurp(d / "a.json");
+  REQUIRE(run_jali("analyze " + kCorpus + "espeak_bilabial.wav --step 0.005 --format json -o " +
+                   (d / "a.json").string())
+              .exit_code == 0);
+  const std::string json = read_file(d / "a.json");
   CHECK(json.find("\"hf_band_hz\"") != std::string::npos);
   CHECK(json.find("\"frames\"") != std::string::npos);
   fs::remove_all(d);
 }
 
 TEST_CASE("jali analyze reads 8-bit, float and stereo WAVs and says when it down-mixes", "[analysis][cli]") {
-  const fs::path d = scratch_dir();
-  const auto a = jali::test::read_wav(kCorpus + "festival_slt_question.wav");
-  REQUIRE(run(kCorpus + "festival_slt_question.wav -o " + (d / "ref.tsv").string(), d / "err") == 0);
-  const auto ref = rows(slurp(d / "ref.tsv"));
+  const jali::test::ScratchDir scratch("analyze-variants");
+  const fs::path& d = scratch.path();
+  const auto a = jali::test::read_corpus_wav("festival_slt_question");
+  REQUIRE(run_jali("analyze " + kCorpus + "festival_slt_question.wav -o " + (d / "ref.tsv").string()).exit_code == 0);
+  const auto ref = rows(read_file(d / "ref.tsv"));
 
   std::vector<float> stereo;
   for (float v : a.samples) {
@@ -116,8 +105,9 @@ TEST_CASE("jali analyze reads 8-bit, float and stereo WAVs and says when it down
   for (const char* name : {"u8", "f32", "stereo"}) {
     INFO(name);
     const fs::path tsv = d / (std::string(name) + ".tsv");
-    REQUIRE(run((d / (std::string(name) + ".wav")).string() + " -o " + tsv.string(), d / "err") == 0);
-    const std::string text = slurp(tsv);
+    const auto run = run_jali("analyze " + (d / (std::string(name) + ".wav")).string() + " -o " + tsv.string());
+    REQUIRE(run.exit_code == 0);
+    const std::string text = read_file(tsv);
     const auto r = rows(text);
     REQUIRE(r.size() == ref.size());
     int agree = 0;
@@ -139,48 +129,53 @@ TEST_CASE("jali analyze reads 8-bit, float and stereo WAVs and says when it down
     }
     if (std::string(name) == "stereo") {
       CHECK(text.find("2 channels, down-mixed to mono") != std::string::npos);
-      CHECK(slurp(d / "err").find("down-mixed") != std::string::npos);
+      CHECK(run.err.find("down-mixed") != std::string::npos);
     }
   }
   fs::remove_all(d);
 }
 
 TEST_CASE("jali analyze counts NaN samples and handles a one-sample file", "[analysis][cli]") {
-  const fs::path d = scratch_dir();
-  auto a = jali::test::read_wav(kCorpus + "flite_slt_fricative.wav");
+  const jali::test::ScratchDir scratch("analyze-nan");
+  const fs::path& d = scratch.path();
+  auto a = jali::test::read_corpus_wav("flite_slt_fricative");
   for (std::size_t i = 500; i < a.samples.size(); i += 1000) a.samples[i] = std::numeric_limits<float>::quiet_NaN();
   write_wav(d / "nan.wav", a.samples, a.sample_rate, 1, SF_FORMAT_FLOAT);
-  REQUIRE(run((d / "nan.wav").string() + " -o " + (d / "nan.tsv").string(), d / "err") == 0);
+  const auto nan_run = run_jali("analyze " + (d / "nan.wav").string() + " -o " + (d / "nan.tsv").string());
+  REQUIRE(nan_run.exit_code == 0);
   const std::size_t expected = (a.samples.size() - 500 + 999) / 1000;
-  CHECK(slurp(d / "nan.tsv").find("# nonfinite samples (analysed as 0): " + std::to_string(expected)) !=
+  CHECK(read_file(d / "nan.tsv").find("# nonfinite samples (analysed as 0): " + std::to_string(expected)) !=
         std::string::npos);
-  CHECK(slurp(d / "err").find("NaN/Inf") != std::string::npos);
-  for (const auto& r : rows(slurp(d / "nan.tsv"))) {
+  CHECK(nan_run.err.find("NaN/Inf") != std::string::npos);
+  for (const auto& r : rows(read_file(d / "nan.tsv"))) {
     CHECK(std::isfinite(r.db));
     CHECK(std::isfinite(r.f0));
   }
 
   write_wav(d / "one.wav", {0.25f}, 16000, 1, SF_FORMAT_PCM_16);
-  REQUIRE(run((d / "one.wav").string() + " -o " + (d / "one.tsv").string(), d / "err") == 0);
-  CHECK(rows(slurp(d / "one.tsv")).size() == 1);
+  REQUIRE(run_jali("analyze " + (d / "one.wav").string() + " -o " + (d / "one.tsv").string()).exit_code == 0);
+  CHECK(rows(read_file(d / "one.tsv")).size() == 1);
   fs::remove_all(d);
 }
 
 TEST_CASE("jali analyze errors name the file and leave the output untouched", "[analysis][cli]") {
-  const fs::path d = scratch_dir();
+  const jali::test::ScratchDir scratch("analyze-errors");
+  const fs::path& d = scratch.path();
   const fs::path out = d / "keep.tsv";
   {
     std::ofstream(out) << "previous content\n";
   }
-  CHECK(run((d / "missing.wav").string() + " -o " + out.string(), d / "err") != 0);
-  CHECK(slurp(d / "err").find("missing.wav") != std::string::npos);
-  CHECK(run(kCorpus + "espeak_bilabial.wav --step 0.5 -o " + out.string(), d / "err") != 0);
-  CHECK(slurp(d / "err").find("step") != std::string::npos);
+  const auto missing = run_jali("analyze " + (d / "missing.wav").string() + " -o " + out.string());
+  CHECK(missing.exit_code != 0);
+  CHECK(missing.err.find("missing.wav") != std::string::npos);
+  const auto bad_step = run_jali("analyze " + kCorpus + "espeak_bilabial.wav --step 0.5 -o " + out.string());
+  CHECK(bad_step.exit_code != 0);
+  CHECK(bad_step.err.find("step") != std::string::npos);
   {
     std::ofstream(d / "not_audio.wav") << "this is not a WAV file\n";
   }
-  CHECK(run((d / "not_audio.wav").string() + " -o " + out.string(), d / "err") != 0);
-  CHECK(slurp(out) == "previous content\n");
+  CHECK(run_jali("analyze " + (d / "not_audio.wav").string() + " -o " + out.string()).exit_code != 0);
+  CHECK(read_file(out) == "previous content\n");
   for (const auto& e : fs::directory_iterator(d)) CHECK(e.path().string().find(".part") == std::string::npos);
   fs::remove_all(d);
 }
@@ -189,7 +184,8 @@ TEST_CASE("jali analyze errors name the file and leave the output untouched", "[
 // the same one-line errors naming the file.
 TEST_CASE("jali analyze: an output it cannot write is one error line naming it, nothing left behind",
           "[analysis][cli]") {
-  const fs::path d = scratch_dir();
+  const jali::test::ScratchDir scratch("analyze-unwritable");
+  const fs::path& d = scratch.path();
   const std::string audio = kCorpus + "espeak_bilabial.wav";
   const fs::path nowhere = d / "no_such_dir" / "out.tsv";
   const fs::path a_dir = d / "a_dir";  // a directory where the file should go
@@ -200,8 +196,9 @@ TEST_CASE("jali analyze: an output it cannot write is one error line naming it, 
   };
   for (const Case& c : {Case{nowhere, "cannot create output file: No such file or directory"},
                         Case{a_dir, "cannot move output into place: Is a directory"}}) {
-    CHECK(run(audio + " -o " + c.out.string(), d / "err") != 0);
-    const std::string err = slurp(d / "err");
+    const auto run = run_jali("analyze " + audio + " -o " + c.out.string());
+    CHECK(run.exit_code != 0);
+    const std::string& err = run.err;
     INFO(err);
     CHECK(err.find(c.out.string() + ": " + c.says) != std::string::npos);
     CHECK(std::count(err.begin(), err.end(), '\n') == 1);

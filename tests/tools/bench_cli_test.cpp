@@ -127,7 +127,8 @@ TEST_CASE("bench: --seconds 2 --json gives one object with the documented schema
 }
 
 TEST_CASE("bench: the table, --max with two streams, and --compare against a saved run", "[devices_and_ports]") {
-  const auto dir = jali::test::temp_dir("bench-compare");
+  const jali::test::ScratchDir scratch("bench-compare");
+  const auto& dir = scratch.path();
   const auto base = jali::test::run_jali("bench --seconds 1 --max --streams 2 --json");
   INFO(base.err);
   REQUIRE(base.exit_code == 0);
@@ -170,7 +171,8 @@ TEST_CASE("bench: --sweep-latency: at a look-ahead beyond the model horizon stre
 
 TEST_CASE("bench: --trace writes the run's passes, feeder ticks, misses and stalls as CSV and summarises them",
           "[devices_and_ports]") {
-  const auto dir = jali::test::temp_dir("bench-trace");
+  const jali::test::ScratchDir scratch("bench-trace");
+  const auto& dir = scratch.path();
   const std::string path = (dir / "trace.csv").string();
   const auto r = jali::test::run_jali("bench --streams 2 --workers 2 --seconds 2 --json --trace " + path);
   INFO(r.err);

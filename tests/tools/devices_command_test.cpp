@@ -2,36 +2,24 @@
 // an unknown backend with a non-zero exit code.
 #include <catch2/catch.hpp>
 
-#include <array>
-#include <cstdio>
 #include <string>
 
 #include "support/jack_server.h"
+#include "support/jali_command.h"
 
 namespace {
 
-struct Run {
-  int status = -1;
-  std::string out;
-};
-
-Run run(const std::string& args) {
-  Run r;
-  const std::string cmd = std::string(JALI_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p) != nullptr) r.out += buf.data();
-  r.status = pclose(p);
-  return r;
+// `jali <args>` with stderr in the same output, as a user sees it on a terminal.
+jali::test::CommandResult run(const std::string& args) {
+  return jali::test::run_jali(args, jali::test::Stderr::WithStdout);
 }
 
 }  // namespace
 
 TEST_CASE("jali devices prints both backends", "[audio][devices][cli][devices_and_ports][tsan]") {
-  const Run r = run("devices");
+  const auto r = run("devices");
   INFO(r.out);
-  CHECK(r.status == 0);
+  CHECK(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::StartsWith("portaudio:\n"));
   CHECK_THAT(r.out, Catch::Contains("\nrtaudio:\n"));
   CHECK_THAT(r.out, !Catch::Contains("ALSA lib"));  // the libraries' chatter is kept out
@@ -42,9 +30,9 @@ TEST_CASE("jali devices prints both backends", "[audio][devices][cli][devices_an
 }
 
 TEST_CASE("jali devices --json lists devices per backend", "[audio][devices][cli][devices_and_ports][tsan]") {
-  const Run r = run("devices --json --backend rtaudio");
+  const auto r = run("devices --json --backend rtaudio");
   INFO(r.out);
-  CHECK(r.status == 0);
+  CHECK(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("\"backend\": \"rtaudio\""));
   CHECK_THAT(r.out, Catch::Contains("\"devices\": ["));
   CHECK_THAT(r.out, !Catch::Contains("\"backend\": \"portaudio\""));
@@ -52,7 +40,7 @@ TEST_CASE("jali devices --json lists devices per backend", "[audio][devices][cli
 }
 
 TEST_CASE("jali devices refuses an unknown backend", "[audio][devices][cli][devices_and_ports][tsan]") {
-  const Run r = run("devices --backend jack");
-  CHECK(r.status != 0);
+  const auto r = run("devices --backend jack");
+  CHECK(r.exit_code != 0);
   CHECK_THAT(r.out, Catch::Contains("portaudio"));
 }

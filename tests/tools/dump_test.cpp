@@ -6,6 +6,8 @@
 
 #include "runtime/sinks/publisher.h"
 #include "runtime/rt/wall_clock.h"
+#include "support/child_process.h"
+#include "support/files.h"
 #include "support/net_test_support.h"
 
 using namespace jali;
@@ -41,8 +43,7 @@ PublisherStats publish(std::uint16_t port, const std::string& profile, int frame
 nlohmann::json run_dump(const std::string& profile, int frames, double fps) {
   const std::uint16_t port = test::free_port();
   test::Child dump({JALI_BINARY, "dump", "--port", std::to_string(port), "--count", std::to_string(frames),
-                    "--seconds", "20", "--json", "--quiet"},
-                   test::temp_path("dump_" + profile));
+                    "--seconds", "20", "--json", "--quiet"});
   REQUIRE(dump.started());
   // jali dump says where it listens on stderr once its socket is bound.
   REQUIRE(test::eventually([&] { return dump.output().find("listening on") != std::string::npos; }));
@@ -87,8 +88,7 @@ TEST_CASE("jali dump: a vmc stream is counted by its Apply messages", "[dump][de
 
 TEST_CASE("jali dump prints every frame of the native profile with its fields", "[dump][devices_and_ports][tsan]") {
   const std::uint16_t port = test::free_port();
-  test::Child dump({JALI_BINARY, "dump", "--port", std::to_string(port), "--count", "3", "--seconds", "20"},
-                   test::temp_path("dump_print"));
+  test::Child dump({JALI_BINARY, "dump", "--port", std::to_string(port), "--count", "3", "--seconds", "20"});
   REQUIRE(test::eventually([&] { return dump.output().find("listening on") != std::string::npos; }));
   publish(port, "native", 3, 100.0);
   REQUIRE(dump.wait(20000ms) == 0);

@@ -1,7 +1,5 @@
 // `jali stream` and `jali live` as a user runs them: the acceptance equivalence with
 // `jali render --stats running --format csv`, several streams, and clear errors.
-#include <sys/wait.h>
-
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -10,32 +8,14 @@
 #include <sstream>
 
 #include "support/engine_test_support.h"
+#include "support/jali_command.h"
+#include "support/scratch_dir.h"
+#include "support/test_data.h"
 
 using namespace jali;
 using namespace jali::test;
 
 namespace {
-
-struct Result {
-  int exit_code = -1;
-  std::string err;
-};
-
-// Runs `jali <args>`, stderr captured (stdout discarded).
-Result run_jali(const std::string& args) {
-  const std::string err_path = std::filesystem::temp_directory_path() /
-                               ("jali_engine_cli_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(JALI_BINARY) + " " + args + " </dev/null >/dev/null 2>" + err_path;
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  std::filesystem::remove(err_path);
-  return r;
-}
 
 std::vector<std::vector<double>> read_csv(const std::string& path, std::string* header = nullptr) {
   std::ifstream in(path);
@@ -62,14 +42,6 @@ double csv_max_diff(const std::vector<std::vector<double>>& a, const std::vector
   return m;
 }
 
-std::string temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("jali_engine_cli_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
-
 double horizon_ms(int rate) {
   PipelineConfig c;
   c.sample_rate = rate;
@@ -80,18 +52,19 @@ double horizon_ms(int rate) {
 }  // namespace
 
 TEST_CASE("jali stream --latency >= horizon writes the CSV of jali render --stats running", "[engine][cli][devices_and_ports][tsan]") {
-  const std::string dir = temp_dir("equivalence");
+  const ScratchDir scratch("engine-cli-equivalence");
+  const std::string dir = scratch.path().string();
   for (const std::string& name : corpus_names()) {
     INFO(name);
-    const std::string base = std::string(JALI_TEST_DATA) + "/corpus/" + name;
+    const std::string base = corpus(name);
     const Utterance u = load_utterance(name);
     const std::string rendered = dir + "/" + name + ".render.csv";
     const std::string streamed = dir + "/" + name + ".stream.csv";
-    const Result r = run_jali("render " + base + ".wav --phonemes " + base + ".TextGrid --stats running --format csv -o " + rendered);
+    const CommandResult r = run_jali("render " + base + ".wav --phonemes " + base + ".TextGrid --stats running --format csv -o " + rendered);
     REQUIRE(r.exit_code == 0);
     char latency[32];
     std::snprintf(latency, sizeof latency, "%.3f", horizon_ms(u.clip.sample_rate));
-    const Result s = run_jali("stream " + base + ".wav --phonemes " + base + ".TextGrid --latency " + latency +
+    const CommandResult s = run_jali("stream " + base + ".wav --phonemes " + base + ".TextGrid --latency " + latency +
                               " --aligner-lag 0 --csv " + streamed);
     INFO(s.err);
     REQUIRE(s.exit_code == 0);
@@ -108,17 +81,18 @@ TEST_CASE("jali stream --latency >= horizon writes the CSV of jali render --stat
 }
 
 TEST_CASE("jali stream with several pairs and --streams replicas writes one CSV per stream", "[engine][cli][devices_and_ports][tsan]") {
-  const std::string dir = temp_dir("pairs");
-  const std::string a = std::string(JALI_TEST_DATA) + "/corpus/espeak_bilabial";
-  const std::string b = std::string(JALI_TEST_DATA) + "/corpus/flite_slt_fricative";
-  const Result r = run_jali("stream " + a + ".wav " + b + ".wav --phonemes " + a + ".TextGrid --phonemes " + b +
+  const ScratchDir scratch("engine-cli-pairs");
+  const std::string dir = scratch.path().string();
+  const std::string a = corpus("espeak_bilabial");
+  const std::string b = corpus("flite_slt_fricative");
+  const CommandResult r = run_jali("stream " + a + ".wav " + b + ".wav --phonemes " + a + ".TextGrid --phonemes " + b +
                             ".TextGrid --latency 40 --workers 2 --csv " + dir + "/pair.csv");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(read_csv(dir + "/pair.s0.csv").size() == offline_frames(load_utterance("espeak_bilabial")).size());
   CHECK(read_csv(dir + "/pair.s1.csv").size() == offline_frames(load_utterance("flite_slt_fricative")).size());
   CHECK(r.err.find("stream 1:") != std::string::npos);
-  const Result rep = run_jali("stream " + a + ".wav --phonemes " + a + ".TextGrid --streams 3 --workers 2 --csv " +
+  const CommandResult rep = run_jali("stream " + a + ".wav --phonemes " + a + ".TextGrid --streams 3 --workers 2 --csv " +
                               dir + "/rep.csv");
   REQUIRE(rep.exit_code == 0);
   const auto r0 = read_csv(dir + "/rep.s0.csv");
@@ -128,18 +102,19 @@ TEST_CASE("jali stream with several pairs and --streams replicas writes one CSV 
 }
 
 TEST_CASE("jali stream reports bad input in one line and writes nothing", "[engine][cli][devices_and_ports][tsan]") {
-  const std::string dir = temp_dir("bad_input");
-  const std::string a = std::string(JALI_TEST_DATA) + "/corpus/espeak_bilabial";
+  const ScratchDir scratch("engine-cli-bad-input");
+  const std::string dir = scratch.path().string();
+  const std::string a = corpus("espeak_bilabial");
   const std::string out = dir + "/never.csv";
-  Result r = run_jali("stream " + a + ".wav --phonemes " + a + ".TextGrid --phonemes " + a + ".TextGrid --csv " + out);
+  CommandResult r = run_jali("stream " + a + ".wav --phonemes " + a + ".TextGrid --phonemes " + a + ".TextGrid --csv " + out);
   CHECK(r.exit_code == 2);
   CHECK(r.err.find("one --phonemes FILE per AUDIO") != std::string::npos);
   r = run_jali("stream " + dir + "/missing.wav --phonemes " + a + ".TextGrid --csv " + out);
   CHECK(r.exit_code == 2);
   CHECK(r.err.find("missing.wav") != std::string::npos);
   // Phonemes of another, longer utterance: the files do not belong together.
-  const std::string longer = std::string(JALI_TEST_DATA) + "/corpus/festival_slt_question.TextGrid";
-  r = run_jali("stream " + std::string(JALI_TEST_DATA) + "/corpus/human_alsa_front_left.wav --phonemes " + longer +
+  const std::string longer = corpus("festival_slt_question.TextGrid");
+  r = run_jali("stream " + corpus("human_alsa_front_left.wav") + " --phonemes " + longer +
                " --csv " + out);
   CHECK(r.exit_code == 2);
   CHECK(r.err.find("do not belong together") != std::string::npos);
@@ -149,11 +124,11 @@ TEST_CASE("jali stream reports bad input in one line and writes nothing", "[engi
 }
 
 TEST_CASE("jali live without the asked-for device fails with one line naming the devices found", "[engine][cli][devices_and_ports][tsan]") {
-  const Result r = run_jali("live --device no-such-microphone-xyz --phonemes-from stdin");
+  const CommandResult r = run_jali("live --device no-such-microphone-xyz --phonemes-from stdin");
   CHECK(r.exit_code == 2);
   CHECK(r.err.find("no-such-microphone-xyz") != std::string::npos);
   CHECK(r.err.rfind("jali live: error:", 0) == 0);
-  const Result bad = run_jali("live --backend coreaudio");
+  const CommandResult bad = run_jali("live --backend coreaudio");
   CHECK(bad.exit_code == 2);
   CHECK(bad.err.find("portaudio") != std::string::npos);
 }

@@ -90,7 +90,7 @@ struct Playlist {
 
 std::vector<fs::path> speech_files() {
   const char* env = std::getenv("JALI_LIVE_DELAY_FILES");
-  std::istringstream in(env != nullptr && *env != '\0' ? env : std::string(JALI_TEST_DATA) + "/corpus");
+  std::istringstream in(env != nullptr && *env != '\0' ? env : test::corpus_dir());
   std::vector<fs::path> files;
   for (std::string item; in >> item;) {
     if (fs::is_directory(item)) {
@@ -364,7 +364,8 @@ TEST_CASE("jali live: end-to-end delay of the mouth behind the voice at a VMC re
   }
   const std::vector<fs::path> files = speech_files();
   REQUIRE_FALSE(files.empty());
-  const auto dir = test::temp_dir("live-delay");
+  const test::ScratchDir scratch("live-delay");
+  const auto& dir = scratch.path();
   std::ofstream tsv;
   if (const char* p = std::getenv("JALI_LIVE_DELAY_TSV"); p != nullptr && *p != '\0') {
     tsv.open(p);
@@ -396,7 +397,7 @@ TEST_CASE("jali live: end-to-end delay of the mouth behind the voice at a VMC re
                              " --osc " + receiver.endpoint() + " --profile vmc";
     REQUIRE(std::system(("( " + live + " 2>'" + err.string() + "'; echo $? > '" + rc.string() + "' ) &").c_str()) == 0);
     for (int i = 0; i < 100 && !has_ports(client); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    INFO(test::slurp(err));
+    INFO(test::read_file(err));
     REQUIRE(has_ports(client));
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     REQUIRE(player.connect_to(client + ":") >= 1);
@@ -409,8 +410,8 @@ TEST_CASE("jali live: end-to-end delay of the mouth behind the voice at a VMC re
     REQUIRE(fs::exists(rc));
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     const std::int64_t jack_offset_end = jack_to_steady_offset_ns();
-    const std::string log = test::slurp(err);
-    CHECK(std::stoi(test::slurp(rc)) == 0);
+    const std::string log = test::read_file(err);
+    CHECK(std::stoi(test::read_file(rc)) == 0);
 
     const SoundClock sound(player.cycles(), rate, jack_offset_start);
     std::vector<VmcFrame> frames = vmc_frames(receiver.messages());
@@ -456,5 +457,4 @@ TEST_CASE("jali live: end-to-end delay of the mouth behind the voice at a VMC re
     CHECK(all.total50 > 0);
     CHECK(all.total50 < 2000);
   }
-  fs::remove_all(dir);
 }

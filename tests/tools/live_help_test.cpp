@@ -5,7 +5,7 @@
 #include "tools/cli_support.h"
 
 using jali::test::run_jali;
-using jali::test::slurp;
+using jali::test::read_file;
 
 TEST_CASE("jali live's help, command summary and docs name every phoneme source", "[live][docs]") {
   const auto help = run_jali("live --help");
@@ -15,7 +15,7 @@ TEST_CASE("jali live's help, command summary and docs name every phoneme source"
   const auto commands = run_jali("--help");
   CHECK(commands.out.find("live       lip sync from a capture device; phonemes recognized from it, from stdin, over "
                           "OSC, or none") != std::string::npos);
-  const std::string engine_md = slurp(std::string(JALI_TEST_DATA) + "/../../docs/engine.md");
+  const std::string engine_md = read_file(jali::test::source_file("docs/engine.md"));
   CHECK(engine_md.find("[--phonemes-from recognizer|stdin|osc|none]") != std::string::npos);
   for (const char* source : {"* `recognizer` (default)", "* `stdin`:", "* `osc`:", "* `none`:"})
     CHECK(engine_md.find(source) != std::string::npos);

@@ -8,11 +8,10 @@
 #include <thread>
 
 #include "support/net_test_support.h"
+#include "support/jack_server.h"
 #include "tools/cli_support.h"
 
 namespace {
-
-bool jack_running() { return std::system("jack_lsp >/dev/null 2>&1") == 0; }
 
 bool has_ports(const std::string& client) {
   return std::system(("jack_lsp 2>/dev/null | grep -q '^" + client + ":'").c_str()) == 0;
@@ -21,23 +20,20 @@ bool has_ports(const std::string& client) {
 }  // namespace
 
 TEST_CASE("jali live --phonemes-from osc: oscsend phonemes shape the live frames", "[live][osc][devices_and_ports]") {
-  if (!jack_running()) {
-    WARN("SKIPPED: no JACK server running (source tools/scripts/jack-dummy.sh; start_jack_dummy)");
-    SUCCEED("skipped: no JACK server");
-    return;
-  }
-  const auto dir = jali::test::temp_dir("live-osc-ingest");
+  if (jali::test::skip_without_jack()) return;
+  const jali::test::ScratchDir scratch("live-osc-ingest");
+  const auto& dir = scratch.path();
   const std::string client = "jali-osc-live-" + std::to_string(::getpid());
   // A port free a moment ago, not a fixed one (one in the ephemeral range may be held by any
   // socket bound to port 0, or by another run of the suites).
-  const std::string port = std::to_string(jali::net::test::free_port());
+  const std::string port = std::to_string(jali::test::free_port());
   const auto csv = dir / "live.csv", err = dir / "live.err", rc = dir / "live.rc";
   const std::string live = std::string(JALI_BINARY) + " live --device system --client-name " + client +
                            " --phonemes-from osc --listen 127.0.0.1:" + port + " --seconds 5 --cpu-latency 0 --csv '" +
                            csv.string() + "'";
   REQUIRE(std::system(("( timeout 60 " + live + " 2>'" + err.string() + "'; echo $? > '" + rc.string() + "' ) &").c_str()) == 0);
   for (int i = 0; i < 100 && !has_ports(client); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  INFO(jali::test::slurp(err));
+  INFO(jali::test::read_file(err));
   REQUIRE(has_ports(client));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   // Media time of the stream is ~0.5 s now: these are ahead of the audio, as an aligner's are
@@ -47,9 +43,9 @@ TEST_CASE("jali live --phonemes-from osc: oscsend phonemes shape the live frames
   for (int i = 0; i < 300 && !std::filesystem::exists(rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   REQUIRE(std::filesystem::exists(rc));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  const std::string log = jali::test::slurp(err);
+  const std::string log = jali::test::read_file(err);
   std::printf("\n%s", log.c_str());
-  CHECK(std::stoi(jali::test::slurp(rc)) == 0);
+  CHECK(std::stoi(jali::test::read_file(rc)) == 0);
   CHECK(log.find("phonemes from OSC ingest on 127.0.0.1:" + port) != std::string::npos);
   CHECK(log.find("osc ingest: 2 packets, 2 phonemes, 0 dropped") != std::string::npos);
   // The worker's scheduling is reported: SCHED_FIFO 50 by default, or why it was refused.
@@ -60,7 +56,7 @@ TEST_CASE("jali live --phonemes-from osc: oscsend phonemes shape the live frames
          log.find("; CPU latency QoS 0 us not granted (") != std::string::npos));
 
   // MBP (column 4 + index 18 of the 21 visemes) peaks inside 2.4..2.7 s.
-  std::istringstream in(jali::test::slurp(csv));
+  std::istringstream in(jali::test::read_file(csv));
   std::string line;
   std::getline(in, line);
   double peak = 0, peak_t = -1;

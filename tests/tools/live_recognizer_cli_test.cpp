@@ -13,19 +13,19 @@
 #include <sstream>
 #include <thread>
 
+#include "support/child_process.h"
 #include "support/net_test_support.h"
 #include "runtime/formats/audio_file.h"
 #include "runtime/audio/audio_playback.h"
 #include "analysis/resampler.h"
+#include "support/jack_server.h"
 #include "tools/cli_support.h"
 
 using jali::test::run_jali;
-namespace nt = jali::net::test;
+namespace nt = jali::test;
 using namespace std::chrono_literals;
 
 namespace {
-
-bool jack_running() { return std::system("jack_lsp >/dev/null 2>&1") == 0; }
 
 std::string shell_output(const std::string& cmd) {
   std::string out;
@@ -66,12 +66,9 @@ std::size_t moving_frames(const std::string& csv) {
 
 TEST_CASE("jali live: recognized phonemes from speech played into JACK, frames out over --osc",
           "[live][recognizer][jack][devices_and_ports]") {
-  if (!jack_running()) {
-    WARN("SKIPPED: no JACK server running (source tools/scripts/jack-dummy.sh; start_jack_dummy)");
-    SUCCEED("skipped: no JACK server");
-    return;
-  }
-  const auto dir = jali::test::temp_dir("live-recognizer");
+  if (jali::test::skip_without_jack()) return;
+  const jali::test::ScratchDir scratch("live-recognizer");
+  const auto& dir = scratch.path();
   const std::string live_client = "jali-rec-live-" + std::to_string(::getpid());
   const std::string player_client = "jali-rec-player-" + std::to_string(::getpid());
   // A port free a moment ago, not a fixed one: a port in the ephemeral range may be held by
@@ -96,7 +93,7 @@ TEST_CASE("jali live: recognized phonemes from speech played into JACK, frames o
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     in_ports = ports_of(live_client);
   }
-  INFO(jali::test::slurp(err));
+  INFO(jali::test::read_file(err));
   REQUIRE(in_ports.size() == 2);
 
   const jali::AudioClip clip = jali::read_audio_file(jali::test::corpus("flite_slt_fricative.wav"));
@@ -126,14 +123,14 @@ TEST_CASE("jali live: recognized phonemes from speech played into JACK, frames o
   player.stop();
   REQUIRE(std::filesystem::exists(rc));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  const std::string log = jali::test::slurp(err);
+  const std::string log = jali::test::read_file(err);
   std::printf("\n%s", log.c_str());
-  CHECK(std::stoi(jali::test::slurp(rc)) == 0);
+  CHECK(std::stoi(jali::test::read_file(rc)) == 0);
   std::smatch m;
   REQUIRE(std::regex_search(log, m, std::regex(R"(jali live: recognizer: (\d+) events, lag p50 (\d+) ms)")));
   // Silence alone gives 2-3 pause events; the 21 phones of the recording give far more.
   CHECK(std::stoi(m[1]) >= 10);
-  const std::size_t moving = moving_frames(jali::test::slurp(csv));
+  const std::size_t moving = moving_frames(jali::test::read_file(csv));
   std::printf("jali live: %zu frames with a viseme above 0.25\n", moving);
   CHECK(moving >= 20);
 

@@ -12,42 +12,34 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "support/net_test_support.h"
+#include "support/child_process.h"
+#include "support/jack_server.h"
 #include "tools/cli_support.h"
 #include "tools/osc_receiver.h"
 
 using namespace std::chrono_literals;
 
-namespace {
-
-bool jack_running() { return std::system("jack_lsp >/dev/null 2>&1") == 0; }
-
-}  // namespace
-
 TEST_CASE("jali live: Ctrl-C ends it with exit code 130, announce and time tags as configured",
           "[live][osc][sigint][devices_and_ports]") {
-  if (!jack_running()) {
-    WARN("SKIPPED: no JACK server running (source tools/scripts/jack-dummy.sh; start_jack_dummy)");
-    SUCCEED("skipped: no JACK server");
-    return;
-  }
-  const auto dir = jali::test::temp_dir("live-sigint");
+  if (jali::test::skip_without_jack()) return;
+  const jali::test::ScratchDir scratch("live-sigint");
+  const auto& dir = scratch.path();
   const auto csv = dir / "live.csv", err = dir / "live.err";
   jali::test::OscReceiver receiver;
   const double latency_ms = 60.0;
-  jali::net::test::Child live({JALI_BINARY, "live", "--device", "system", "--client-name", "jali-sigint-" + std::to_string(::getpid()),
+  jali::test::Child live({JALI_BINARY, "live", "--device", "system", "--client-name", "jali-sigint-" + std::to_string(::getpid()),
                     "--phonemes-from", "none", "--fps", "30", "--latency", "60", "--osc", receiver.endpoint(),
                               "--csv", csv.string()},
                              err.string());
   REQUIRE(live.started());
   // Frames flow: 30 of them is a second of capture.
   const bool flowing = receiver.wait_for("/jali/frame", 30, 20000ms);
-  INFO(jali::test::slurp(err));
+  INFO(jali::test::read_file(err));
   REQUIRE(flowing);
   const auto before = receiver.messages();  // all released by audio up to t_k + L
   live.signal(SIGINT);
   const int code = live.wait(10000ms);
-  const std::string log = jali::test::slurp(err);
+  const std::string log = jali::test::read_file(err);
   INFO(log);
   CHECK(code == 130);
   CHECK(log.find("jali live: exit: stream 0:") != std::string::npos);

@@ -42,7 +42,8 @@ std::size_t write_broken_wav(const std::filesystem::path& path) {
 }  // namespace
 
 TEST_CASE("NaN/Inf audio: render warns on stderr, the stream statistics count it", "[render][stream][nonfinite]") {
-  const auto dir = jali::test::temp_dir("nonfinite");
+  const jali::test::ScratchDir scratch("nonfinite");
+  const auto& dir = scratch.path();
   const auto wav = dir / "broken.wav";
   const std::size_t broken = write_broken_wav(wav);
   REQUIRE(broken > 0);

@@ -10,9 +10,9 @@
 using namespace jali::test;
 
 TEST_CASE("quick start: the offline render prints its summary and the constraint audit", "[quickstart][audit]") {
-  const std::string script = slurp(std::string(JALI_TEST_DATA) + "/../../tools/scripts/quickstart.sh");
+  const std::string script = read_file(jali::test::source_file("tools/scripts/quickstart.sh"));
   REQUIRE(script.find("render \"$sample.wav\" --phonemes \"$sample.TextGrid\" --summary --audit") != std::string::npos);
-  const std::string readme = slurp(std::string(JALI_TEST_DATA) + "/../../README.md");
+  const std::string readme = read_file(jali::test::source_file("README.md"));
   CHECK(readme.find("the constraint audit") != std::string::npos);
 
   const std::string sample = corpus("espeak_bilabial");

@@ -28,7 +28,7 @@ std::string quickstart_args() {
 
 TEST_CASE("quick start: the sample streams in real time with a meter and ends by itself", "[quickstart]") {
   // The script's line must still be the one tested here.
-  const std::string script = slurp(std::string(JALI_TEST_DATA) + "/../../tools/scripts/quickstart.sh");
+  const std::string script = read_file(jali::test::source_file("tools/scripts/quickstart.sh"));
   REQUIRE(script.find("--realtime --latency 250 --meter") != std::string::npos);
   REQUIRE(script.find("sample=tests/data/corpus/" + kSample) != std::string::npos);
 
@@ -67,13 +67,14 @@ TEST_CASE("quick start on a terminal: the meter redraws in place", "[quickstart]
     SUCCEED();
     return;
   }
-  const auto dir = temp_dir("quickstart-tty");
+  const jali::test::ScratchDir scratch("quickstart-tty");
+  const auto& dir = scratch.path();
   const auto log = dir / "tty.log";
   // `script` gives the command a pseudo-terminal, so the meter sees isatty() and redraws.
   const std::string cmd = "script -qec '" + std::string(JALI_BINARY) + " " + quickstart_args() + "' " +
                           log.string() + " >/dev/null 2>&1";
   REQUIRE(std::system(cmd.c_str()) == 0);
-  const std::string text = slurp(log);
+  const std::string text = read_file(log);
   CHECK(text.find("\x1b[2A\r") != std::string::npos);  // cursor up over the two meter lines
   CHECK(text.find("frame    110") != std::string::npos);
   CHECK(text.find("meter: stream 0, 111 frames") != std::string::npos);

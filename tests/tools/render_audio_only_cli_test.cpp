@@ -24,14 +24,15 @@ constexpr double kBilabialSeconds = 2.78;
 }  // namespace
 
 TEST_CASE("render AUDIO alone: every output format from the recognized words", "[render][audio_only]") {
-  const auto dir = jali::test::temp_dir("audio-only");
+  const jali::test::ScratchDir scratch("audio-only");
+  const auto& dir = scratch.path();
   const std::string wav = corpus(kBilabialFile) + ".wav";
 
   const auto csv = dir / "f.csv";
   auto r = run_jali("render " + wav + " --format csv -o " + quoted(csv));
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
-  const std::string csv_text = jali::test::slurp(csv);
+  const std::string csv_text = jali::test::read_file(csv);
   CHECK(csv_text.rfind("t,ja,li,jaw,Ah,Aa,Eh,Ee,Ih,Schwa,Oh,U,Oo,Uh,Eu,R,W,JY,ShChZh,SZ,Th,FV,MBP,LNTD,GK\n",
                        0) == 0);
   const long rows = std::count(csv_text.begin(), csv_text.end(), '\n') - 1;
@@ -40,14 +41,14 @@ TEST_CASE("render AUDIO alone: every output format from the recognized words", "
   const auto tsv = dir / "f.tsv";
   r = run_jali("render " + wav + " --format tsv -o " + quoted(tsv));
   REQUIRE(r.exit_code == 0);
-  std::string tsv_text = jali::test::slurp(tsv);
+  std::string tsv_text = jali::test::read_file(tsv);
   std::replace(tsv_text.begin(), tsv_text.end(), '\t', ',');
   CHECK(tsv_text == csv_text);  // recognition is deterministic: the same frames
 
   const auto json = dir / "f.json";
   r = run_jali("render " + wav + " --frames -o " + quoted(json));
   REQUIRE(r.exit_code == 0);
-  const auto doc = nlohmann::json::parse(jali::test::slurp(json));
+  const auto doc = nlohmann::json::parse(jali::test::read_file(json));
   CHECK(doc.at("format") == "jali-rt render");
   CHECK(doc.at("summary").at("phonemes").get<int>() >= 15);  // the sentence has 21 and pauses
   CHECK(doc.at("summary").at("words").get<int>() >= 1);
@@ -57,13 +58,12 @@ TEST_CASE("render AUDIO alone: every output format from the recognized words", "
   const auto mel = dir / "f.mel";
   r = run_jali("render " + wav + " --format mel --mel-node face -o " + quoted(mel));
   REQUIRE(r.exit_code == 0);
-  CHECK(jali::test::slurp(mel).find("setKeyframe") != std::string::npos);
+  CHECK(jali::test::read_file(mel).find("setKeyframe") != std::string::npos);
 
   // Stdout by default, like the other phoneme sources.
   r = run_jali("render " + wav + " --format csv");
   REQUIRE(r.exit_code == 0);
   CHECK(r.out == csv_text);
-  fs::remove_all(dir);
 }
 
 TEST_CASE("render AUDIO alone: the lips close on the bilabials it hears", "[render][audio_only]") {
@@ -81,7 +81,8 @@ TEST_CASE("render AUDIO alone: the lips close on the bilabials it hears", "[rend
 
 TEST_CASE("render AUDIO alone without the speech model: one clear error line",
           "[render][audio_only][errors]") {
-  const auto dir = jali::test::temp_dir("no-model");
+  const jali::test::ScratchDir scratch("no-model");
+  const auto& dir = scratch.path();
   const auto out = dir / "out.json";
   const auto r = run_jali("render " + corpus(kBilabialFile) + ".wav --speech-model " + quoted(dir / "none") +
                           " -o " + quoted(out));
@@ -108,5 +109,4 @@ TEST_CASE("render AUDIO alone without the speech model: one clear error line",
   const auto both = run_jali("render " + corpus(kBilabialFile) + ".wav --phonemes " + corpus(kBilabialFile) +
                              ".TextGrid --speech-model " + quoted(dir));
   CHECK(both.exit_code != 0);  // a phoneme file needs no speech model
-  fs::remove_all(dir);
 }

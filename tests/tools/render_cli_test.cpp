@@ -23,15 +23,16 @@ std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 }  // namespace
 
 TEST_CASE("Appendix A.1 golden: 'what' renders to exactly the walkthrough's articulations", "[render][golden]") {
-  const auto dir = jali::test::temp_dir("golden");
+  const jali::test::ScratchDir scratch("golden");
+  const auto& dir = scratch.path();
   const auto wav = dir / "what.wav";
   jali::test::write_noise_wav(wav, 3.01);
   const auto out = dir / "what.json";
-  const auto r = run_jali("render " + quoted(wav) + " --phonemes " + std::string(JALI_TEST_DATA) +
-                          "/golden/what.TextGrid --format json -o " + quoted(out));
+  const auto r = run_jali("render " + quoted(wav) + " --phonemes " + jali::test::test_data("golden/what.TextGrid") +
+                          " --format json -o " + quoted(out));
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
-  const auto doc = nlohmann::json::parse(jali::test::slurp(out));
+  const auto doc = nlohmann::json::parse(jali::test::read_file(out));
   const auto& arts = doc.at("articulations");
   // W 0.7 2.49-2.83 onset/offset 0.15; Uh 1.0 2.54-3.01 0.12; LNTD 0.7 2.83-3.01 0.12 (the first
   // Uh 2.54-2.83 articulation is merged into the extended one).
@@ -90,7 +91,8 @@ TEST_CASE("constraint audit over every dev-corpus utterance: bilabials and labio
 }
 
 TEST_CASE("render formats: CSV rows per frame, MEL keys, JSON curves and frames", "[render][formats]") {
-  const auto dir = jali::test::temp_dir("formats");
+  const jali::test::ScratchDir scratch("formats");
+  const auto& dir = scratch.path();
   const std::string base = corpus("espeak_bilabial");
   const std::string args = "render " + base + ".wav --phonemes " + base + ".TextGrid --fps 30 ";
 
@@ -111,7 +113,7 @@ TEST_CASE("render formats: CSV rows per frame, MEL keys, JSON curves and frames"
   const auto json_path = dir / "out.json";
   const auto js = run_jali(args + "--frames -o " + quoted(json_path));
   REQUIRE(js.exit_code == 0);
-  const auto doc = nlohmann::json::parse(jali::test::slurp(json_path));
+  const auto doc = nlohmann::json::parse(jali::test::read_file(json_path));
   CHECK(doc.at("visemes").size() == 21);
   CHECK(doc.at("frames").at("t").size() == static_cast<std::size_t>(rows));
   CHECK(doc.at("curves").at("MBP").size() >= 4);
@@ -141,10 +143,11 @@ TEST_CASE("render overrides: --ja / --li hold the field constant", "[render]") {
 }
 
 TEST_CASE("render bad input: one clear error line naming the file, exit != 0, no output written", "[render][errors]") {
-  const auto dir = jali::test::temp_dir("bad");
+  const jali::test::ScratchDir scratch("bad");
+  const auto& dir = scratch.path();
   const std::string base = corpus("espeak_bilabial");
   const auto out = dir / "out.json";
-  const std::string bad = std::string(JALI_TEST_DATA) + "/bad/";
+  const std::string bad = jali::test::test_data("bad/");
   const auto not_audio = dir / "not_audio.wav";
   std::ofstream(not_audio) << "this is text, not RIFF audio\n";
 

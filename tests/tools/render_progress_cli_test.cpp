@@ -12,7 +12,7 @@
 
 #include <fstream>
 
-#include "runtime/formats/audio_file.h"
+#include "support/corpus_utterance.h"
 #include "analysis/resampler.h"
 #include "tools/cli_support.h"
 
@@ -31,11 +31,11 @@ void write_long_take(const fs::path& wav, const fs::path& txt, int rounds) {
   std::string text;
   for (int r = 0; r < rounds; ++r)
     for (const char* u : kUtterances) {
-      const jali::AudioClip clip = jali::read_audio_file(corpus(u) + ".wav");
+      const jali::AudioClip clip = jali::test::corpus_clip(u);
       jali::StreamingResampler resampler(clip.sample_rate, 16000);
       resampler.process(clip.samples, all);
       resampler.finish(all);
-      text += jali::test::slurp(corpus(u) + ".txt") + "\n";
+      text += jali::test::read_file(corpus(u) + ".txt") + "\n";
     }
   SF_INFO info{};
   info.samplerate = 16000;
@@ -88,7 +88,8 @@ PtyRun run_on_pty(const std::vector<std::string>& args) {
 }  // namespace
 
 TEST_CASE("render progress: a line redrawn in place on a terminal, nothing on a pipe", "[render][progress]") {
-  const auto dir = jali::test::temp_dir("progress");
+  const jali::test::ScratchDir scratch("progress");
+  const auto& dir = scratch.path();
   const auto wav = dir / "long.wav", txt = dir / "long.txt", out = dir / "long.json";
   write_long_take(wav, txt, 11);
   SF_INFO info{};
@@ -117,7 +118,6 @@ TEST_CASE("render progress: a line redrawn in place on a terminal, nothing on a 
                           ".wav --transcript " + corpus("espeak_bilabial") + ".txt -o " +
                           (dir / "short.json").string() + " 2>&1 >/dev/null | cat > " + err.string();
   REQUIRE(std::system(cmd.c_str()) == 0);
-  const std::string piped = jali::test::slurp(err);
+  const std::string piped = jali::test::read_file(err);
   CHECK(piped.empty());
-  fs::remove_all(dir);
 }

@@ -12,7 +12,8 @@ using jali::test::run_jali;
 namespace fs = std::filesystem;
 
 TEST_CASE("render --format tsv: the CSV's header and values, tab-separated", "[render][formats][tsv]") {
-  const auto dir = jali::test::temp_dir("render-tsv");
+  const jali::test::ScratchDir scratch("render-tsv");
+  const auto& dir = scratch.path();
   const std::string base = corpus("espeak_bilabial");
   const std::string args = "render " + base + ".wav --phonemes " + base + ".TextGrid --fps 30 ";
   const auto csv = run_jali(args + "--format csv");
@@ -22,7 +23,7 @@ TEST_CASE("render --format tsv: the CSV's header and values, tab-separated", "[r
   INFO(tsv.err);
   REQUIRE(tsv.exit_code == 0);
   CHECK(tsv.out.empty());
-  const std::string text = jali::test::slurp(out);
+  const std::string text = jali::test::read_file(out);
   CHECK(text.substr(0, text.find('\n')) ==
         "t\tja\tli\tjaw\tAh\tAa\tEh\tEe\tIh\tSchwa\tOh\tU\tOo\tUh\tEu\tR\tW\tJY\tShChZh\tSZ\tTh\tFV\tMBP\tLNTD\tGK");
   CHECK(text.find(',') == std::string::npos);
@@ -48,7 +49,7 @@ TEST_CASE("docs/render.md states the CSV header the code writes", "[render][form
   const auto csv = run_jali("render " + base + ".wav --phonemes " + base + ".TextGrid --format csv");
   REQUIRE(csv.exit_code == 0);
   const std::string header = csv.out.substr(0, csv.out.find('\n'));
-  const std::string doc = jali::test::slurp(std::string(JALI_TEST_DATA) + "/../../docs/render.md");
+  const std::string doc = jali::test::read_file(jali::test::source_file("docs/render.md"));
   CHECK(doc.find("    " + header + "\n") != std::string::npos);
   CHECK(doc.find("Why `jaw` is there") != std::string::npos);
 }

@@ -92,7 +92,8 @@ TEST_CASE("render warnings: a transcript that does not fit the audio", "[render]
 }
 
 TEST_CASE("render warnings: phonemes that end long before the audio does", "[render][warnings]") {
-  const auto dir = jali::test::temp_dir("early-end");
+  const jali::test::ScratchDir scratch("early-end");
+  const auto& dir = scratch.path();
   const auto twice = dir / "twice.wav";
   write_repeated(twice, corpus("espeak_bilabial") + ".wav", 2);  // the sentence, said twice
   const auto r = run_jali("render " + quoted(twice) + " --phonemes " + corpus("espeak_bilabial") +
@@ -102,11 +103,11 @@ TEST_CASE("render warnings: phonemes that end long before the audio does", "[ren
   CHECK(r.err.find("jali render: warning: the phonemes end at 1.") != std::string::npos);
   CHECK(r.err.find("do they belong to this audio?") != std::string::npos);
   CHECK(warning_lines(r.err) == 1);
-  fs::remove_all(dir);
 }
 
 TEST_CASE("render warnings: speech phonemes over silence", "[render][warnings]") {
-  const auto dir = jali::test::temp_dir("over-silence");
+  const jali::test::ScratchDir scratch("over-silence");
+  const auto& dir = scratch.path();
   const auto quiet = dir / "quiet.wav";
   jali::test::write_noise_wav(quiet, 1.85);  // a noise floor, no speech
   auto r = run_jali("render " + quoted(quiet) + " --phonemes " + corpus("espeak_bilabial") +
@@ -121,5 +122,4 @@ TEST_CASE("render warnings: speech phonemes over silence", "[render][warnings]")
   CHECK(r.exit_code == 0);
   CHECK(r.err.find("of speech phonemes lie over silence") != std::string::npos);
   CHECK(warning_lines(r.err) == std::count(r.err.begin(), r.err.end(), '\n'));
-  fs::remove_all(dir);
 }

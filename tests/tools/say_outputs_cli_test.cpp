@@ -13,7 +13,8 @@ using jali::test::run_jali;
 namespace fs = std::filesystem;
 
 TEST_CASE("say --no-play: WAV, CSV and phonemes written whole, read back by render", "[say][staged]") {
-  const auto dir = jali::test::temp_dir("say-outputs");
+  const jali::test::ScratchDir scratch("say-outputs");
+  const auto& dir = scratch.path();
   const auto wav = dir / "say.wav", csv = dir / "say.csv", phonemes = dir / "say.jsonl";
   const auto r = run_jali("say 'Peter Piper picked a peck.' --no-play --wav '" + wav.string() + "' --csv '" +
                           csv.string() + "' --phonemes-out '" + phonemes.string() + "'");
@@ -34,7 +35,8 @@ TEST_CASE("say --no-play: WAV, CSV and phonemes written whole, read back by rend
 
 TEST_CASE("say --wav onto a target it cannot replace: an error, no temporary, no half file",
           "[say][staged]") {
-  const auto dir = jali::test::temp_dir("say-wav-blocked");
+  const jali::test::ScratchDir scratch("say-wav-blocked");
+  const auto& dir = scratch.path();
   const auto wav = dir / "say.wav";
   fs::create_directories(wav / "occupied");  // rename() cannot put a file over a non-empty folder
   const auto r = run_jali("say 'Hello.' --no-play --wav '" + wav.string() + "'");

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -17,13 +18,18 @@
 #include "coarticulation/notation.h"
 #include "coarticulation/vocabulary/phoneme_classes.h"
 #include "coarticulation/vocabulary/viseme.h"
-#include "support/net_test_support.h"
 #include "net/osc_writer.h"
 #include "runtime/formats/phoneme_file.h"
+#include "support/child_process.h"
+#include "support/files.h"
+#include "support/jack_server.h"
+#include "support/jali_command.h"
+#include "support/net_test_support.h"
+#include "support/scratch_dir.h"
 
 using namespace jali;
 using namespace std::chrono_literals;
-namespace nt = jali::net::test;
+namespace nt = jali::test;
 
 namespace {
 
@@ -33,8 +39,6 @@ struct ReceivedFrame {
   std::string tag;
   std::array<float, kVisemeCount> visemes{};
 };
-
-bool jack_running() { return std::system("jack_lsp >/dev/null 2>&1") == 0; }
 
 // oscdump lines: "<tag> /jali/frame ihdfff <stream> <index> <t> <ja> <li> <jaw>" and
 // "<tag> /jali/visemes i<f...> <stream> <weights in table order>".
@@ -71,15 +75,14 @@ double tag_seconds(const std::string& tag) {
 
 TEST_CASE("say: through JACK to oscdump, MBP at every bilabial, anticipation at --latency 0", "[say][jack][devices_and_ports][tsan]") {
   std::unique_ptr<nt::Child> jackd;
-  if (!jack_running()) {
+  if (!nt::jack_server_running()) {
     ::setenv("JACK_NO_AUDIO_RESERVATION", "1", 1);
     jackd = std::make_unique<nt::Child>(
-        std::vector<std::string>{"jackd", "--no-realtime", "-d", "dummy", "-r", "48000", "-p", "256"},
-        nt::temp_path("say_jackd"));
-    REQUIRE(nt::eventually([] { return jack_running(); }, 10s));
+        std::vector<std::string>{"jackd", "--no-realtime", "-d", "dummy", "-r", "48000", "-p", "256"});
+    REQUIRE(nt::eventually([] { return nt::jack_server_running(); }, 10s));
   }
   const std::uint16_t port = nt::free_port();
-  nt::Child dump({"oscdump", "-L", std::to_string(port)}, nt::temp_path("say_oscdump"));
+  nt::Child dump({"oscdump", "-L", std::to_string(port)});
   REQUIRE(dump.started());
   {  // readiness: oscdump prints a probe
     auto probe = net::UdpSocket::for_sending(AF_INET);
@@ -94,17 +97,16 @@ TEST_CASE("say: through JACK to oscdump, MBP at every bilabial, anticipation at 
     }));
   }
 
-  const std::string phonemes = nt::temp_path("say.phonemes.jsonl");
-  const std::string csv = nt::temp_path("say.csv");
-  const std::string log = nt::temp_path("say.log");
-  const std::string cmd = std::string(JALI_BINARY) + " say \"Bob bought my mom a pumpkin pie.\" --osc 127.0.0.1:" +
-                          std::to_string(port) + " --latency 0 --backend portaudio --phonemes-out " + phonemes +
-                          " --csv " + csv + " >" + log + " 2>&1";
+  const nt::ScratchDir scratch("say");
+  const std::string phonemes = (scratch.path() / "say.phonemes.jsonl").string();
+  const std::string csv = (scratch.path() / "say.csv").string();
   const auto t0 = std::chrono::steady_clock::now();
-  const int rc = std::system(cmd.c_str());
+  const auto say = nt::run_jali("say \"Bob bought my mom a pumpkin pie.\" --osc 127.0.0.1:" + std::to_string(port) +
+                                    " --latency 0 --backend portaudio --phonemes-out " + phonemes + " --csv " + csv,
+                                nt::Stderr::WithStdout);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  INFO(nt::read_file(log));
-  REQUIRE(rc == 0);
+  INFO(say.out);
+  REQUIRE(say.exit_code == 0);
 
   const AlignedSpeech speech = read_phoneme_file(phonemes);
   const double duration = speech.duration.seconds;
@@ -163,15 +165,16 @@ TEST_CASE("say: through JACK to oscdump, MBP at every bilabial, anticipation at 
 }
 
 TEST_CASE("say: --stdin speaks each line: blank lines are skipped, bad lines reported", "[say][devices_and_ports][tsan]") {
-  const std::string csv = nt::temp_path("stdin.csv");
-  const std::string phonemes = nt::temp_path("stdin.jsonl");
-  const std::string log = nt::temp_path("stdin.log");
-  const std::string cmd = std::string("printf 'Hello there.\\n\\n   \\nIt is 42 degrees.\\n\\377\\n' | ") + JALI_BINARY +
-                          " say --stdin --no-play --csv " + csv + " --phonemes-out " + phonemes + " >" + log + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  const std::string out = nt::read_file(log);
+  const nt::ScratchDir scratch("say-stdin");
+  const std::string csv = (scratch.path() / "stdin.csv").string();
+  const std::string phonemes = (scratch.path() / "stdin.jsonl").string();
+  const std::string text = (scratch.path() / "stdin.txt").string();
+  std::ofstream(text, std::ios::binary) << "Hello there.\n\n   \nIt is 42 degrees.\n\377\n";
+  const auto say = nt::run_jali("say --stdin --no-play --csv " + csv + " --phonemes-out " + phonemes + " <" + text,
+                                nt::Stderr::WithStdout);
+  const std::string& out = say.out;
   INFO(out);
-  CHECK(WEXITSTATUS(rc) == 1);  // one line failed
+  CHECK(say.exit_code == 1);  // one line failed
   CHECK(out.find("<stdin>:5: byte 0: invalid UTF-8 sequence") != std::string::npos);
   CHECK(out.find("2 utterance(s)") != std::string::npos);
   const AlignedSpeech speech = read_phoneme_file(phonemes);
@@ -182,16 +185,13 @@ TEST_CASE("say: --stdin speaks each line: blank lines are skipped, bad lines rep
   const auto rows = nt::lines_of(nt::read_file(csv));
   CHECK(rows.size() >= static_cast<std::size_t>(speech.duration.seconds * 60.0));
   CHECK(rows.size() <= static_cast<std::size_t>(speech.duration.seconds * 60.0) + 4);
-  std::remove(csv.c_str());
-  std::remove(phonemes.c_str());
 }
 
 TEST_CASE("say: usage errors are one clear line", "[say][devices_and_ports][tsan]") {
-  const std::string log = nt::temp_path("usage.log");
-  const int rc = std::system((std::string(JALI_BINARY) + " say >" + log + " 2>&1").c_str());
-  CHECK(WEXITSTATUS(rc) != 0);
-  CHECK(nt::read_file(log).find("give TEXT or --stdin") != std::string::npos);
-  const int rc2 = std::system((std::string(JALI_BINARY) + " say hi --no-play --voice nope >" + log + " 2>&1").c_str());
-  CHECK(WEXITSTATUS(rc2) != 0);
-  CHECK(nt::read_file(log).find("unknown voice 'nope'") != std::string::npos);
+  const auto usage = nt::run_jali("say", nt::Stderr::WithStdout);
+  CHECK(usage.exit_code != 0);
+  CHECK(usage.out.find("give TEXT or --stdin") != std::string::npos);
+  const auto voice = nt::run_jali("say hi --no-play --voice nope", nt::Stderr::WithStdout);
+  CHECK(voice.exit_code != 0);
+  CHECK(voice.out.find("unknown voice 'nope'") != std::string::npos);
 }

@@ -7,13 +7,14 @@
 #include <chrono>
 #include <thread>
 
+#include "support/child_process.h"
 #include "support/net_test_support.h"
 #include "net/osc_writer.h"
 #include "tools/cli_support.h"
 
 using jali::test::corpus;
 using jali::test::run_jali;
-namespace nt = jali::net::test;
+namespace nt = jali::test;
 using namespace std::chrono_literals;
 
 namespace {
@@ -37,7 +38,8 @@ bool oscdump_printed_marker(nt::Child& dump, std::uint16_t port, const std::stri
 }  // namespace
 
 TEST_CASE("jali stream --realtime --osc to jali dump: every frame arrives, none lost", "[stream][osc][devices_and_ports]") {
-  const auto dir = jali::test::temp_dir("stream-osc");
+  const jali::test::ScratchDir scratch("stream-osc");
+  const auto& dir = scratch.path();
   // A port free a moment ago, not a fixed one: one in the ephemeral range may be anybody's
   // (another run of the suites, a socket bound to port 0), and then the dump could not bind.
   const std::string port = std::to_string(nt::free_port());
@@ -72,7 +74,8 @@ TEST_CASE("jali stream --realtime --osc to jali dump: every frame arrives, none 
 }
 
 TEST_CASE("jali stream --osc --profile vmc to liblo's oscdump: one Apply per frame", "[stream][osc][devices_and_ports]") {
-  const auto dir = jali::test::temp_dir("stream-vmc");
+  const jali::test::ScratchDir scratch("stream-vmc");
+  const auto& dir = scratch.path();
   const std::uint16_t port = nt::free_port();  // not a fixed port (see the test above)
   // Line-buffered (-L): what it received is in the file as soon as it is printed. It runs until
   // the test has read it, not for a fixed time the stream has to fit in.

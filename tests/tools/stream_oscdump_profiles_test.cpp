@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "support/child_process.h"
 #include "support/net_test_support.h"
 #include "net/profile.h"
 #include "net/retarget_map.h"
@@ -36,7 +37,7 @@ struct OscLine {
 // "<timetag> <address> <types> <arg> ..." (strings in double quotes, floats %f).
 std::vector<OscLine> parse_oscdump(const std::string& text) {
   std::vector<OscLine> out;
-  for (const std::string& line : jali::net::test::lines_of(text)) {
+  for (const std::string& line : jali::test::lines_of(text)) {
     std::istringstream in(line);
     std::string tag;
     OscLine l;
@@ -71,7 +72,7 @@ Csv read_csv(const std::string& text) {
     for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
     return cells;
   };
-  const auto lines = jali::net::test::lines_of(text);
+  const auto lines = jali::test::lines_of(text);
   REQUIRE(!lines.empty());
   csv.header = split(lines[0]);
   for (std::size_t i = 1; i < lines.size(); ++i) {
@@ -102,10 +103,11 @@ struct Capture {
 
 // Runs jali stream on the corpus clip into oscdump and the CSV sink; returns both.
 Capture stream_to_oscdump(const std::string& profile) {
-  const auto dir = jali::test::temp_dir("oscdump-" + profile);
+  const jali::test::ScratchDir scratch("oscdump-" + profile);
+  const auto& dir = scratch.path();
   const auto csv_path = dir / "frames.csv";
-  const std::uint16_t port = jali::net::test::free_port();
-  jali::net::test::Child dump({"oscdump", "-L", std::to_string(port)}, (dir / "oscdump.txt").string());
+  const std::uint16_t port = jali::test::free_port();
+  jali::test::Child dump({"oscdump", "-L", std::to_string(port)}, (dir / "oscdump.txt").string());
   REQUIRE(dump.started());
   std::this_thread::sleep_for(std::chrono::milliseconds(700));  // the receiver binds first
   const std::string base = corpus("espeak_bilabial");
@@ -117,7 +119,7 @@ Capture stream_to_oscdump(const std::string& profile) {
   Capture c;
   c.lines = parse_oscdump(dump.output());
   dump.terminate();
-  c.csv = read_csv(jali::test::slurp(csv_path));
+  c.csv = read_csv(jali::test::read_file(csv_path));
   std::filesystem::remove_all(dir);
   return c;
 }

@@ -19,7 +19,8 @@ std::size_t entries(const fs::path& dir) {
 }  // namespace
 
 TEST_CASE("stream --phonemes-out: the whole file or nothing", "[stream][recognizer][phonemes-out]") {
-  const auto dir = jali::test::temp_dir("phonemes-out");
+  const jali::test::ScratchDir scratch("phonemes-out");
+  const auto& dir = scratch.path();
   const std::string audio = corpus("espeak_bilabial.wav");
 
   const auto events = dir / "events.jsonl";
@@ -27,7 +28,7 @@ TEST_CASE("stream --phonemes-out: the whole file or nothing", "[stream][recogniz
   INFO(ok.err);
   REQUIRE(ok.exit_code == 0);
   CHECK(entries(dir) == 1);
-  const std::string text = jali::test::slurp(events);
+  const std::string text = jali::test::read_file(events);
   REQUIRE_FALSE(text.empty());
   CHECK(text.back() == '\n');
   CHECK(text.find("\"available\":") != std::string::npos);

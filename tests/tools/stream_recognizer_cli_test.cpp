@@ -105,9 +105,9 @@ std::pair<double, double> csv_scores(const std::string& base, const AlignedSpeec
   const std::string lat = " --latency " + std::to_string(latency_ms);
   REQUIRE(run_jali("stream " + base + ".wav" + lat + " --csv " + rec.string()).exit_code == 0);
   REQUIRE(run_jali("stream " + base + ".wav --phonemes " + base + ".TextGrid" + lat + " --csv " + tg.string()).exit_code == 0);
-  const std::string rec_text = jali::test::slurp(rec);
+  const std::string rec_text = jali::test::read_file(rec);
   if (recognized_csv != nullptr) *recognized_csv = rec_text;
-  const auto rec_frames = csv_visemes(rec_text), tg_frames = csv_visemes(jali::test::slurp(tg));
+  const auto rec_frames = csv_visemes(rec_text), tg_frames = csv_visemes(jali::test::read_file(tg));
   REQUIRE(rec_frames.size() == tg_frames.size());
   const auto truth_frames = truth_at_frame_times(truth, rec_frames.size());
   return {frame_agreement(truth_frames, rec_frames), frame_agreement(truth_frames, tg_frames)};
@@ -124,7 +124,8 @@ struct Totals {
 
 TEST_CASE("jali stream without --phonemes: the recognizer's events at their availability, deterministic CSV",
           "[stream][recognizer][corpus]") {
-  const auto dir = jali::test::temp_dir("stream-recognizer");
+  const jali::test::ScratchDir scratch("stream-recognizer");
+  const auto& dir = scratch.path();
   Totals all;
   std::printf("\njali stream AUDIO (recognizer, 256-sample blocks) on the dev corpus; csv-* at --latency %d\n",
               kLatencyMs);
@@ -140,8 +141,8 @@ TEST_CASE("jali stream without --phonemes: the recognizer's events at their avai
     CHECK(r1.err.find("jali stream: recognizer: " + base + ".wav: ") != std::string::npos);
     const auto r2 = run_jali("stream " + base + ".wav --csv " + csv2.string());
     REQUIRE(r2.exit_code == 0);
-    const std::string csv = jali::test::slurp(csv1);
-    CHECK(csv == jali::test::slurp(csv2));
+    const std::string csv = jali::test::read_file(csv1);
+    CHECK(csv == jali::test::read_file(csv2));
 
     // The released events are recognize_clip's, same blocks, same availability.
     const AudioClip clip = read_audio_file(base + ".wav");
@@ -206,7 +207,8 @@ TEST_CASE("jali stream without --phonemes: the recognizer's events at their avai
 }
 
 TEST_CASE("jali stream without --phonemes: frame agreement against the look-ahead", "[stream][recognizer][.sweep]") {
-  const auto dir = jali::test::temp_dir("stream-recognizer-sweep");
+  const jali::test::ScratchDir scratch("stream-recognizer-sweep");
+  const auto& dir = scratch.path();
   std::printf("\nframe agreement with the TextGrid (strongest viseme, 21 + rest), whole dev corpus\n");
   std::printf("%8s %10s %10s\n", "latency", "recognized", "textgrid");
   for (int latency : {40, 100, 150, 200, 225, 250, 275, 300, 350, 400, 500, 700, 1000}) {
@@ -227,16 +229,17 @@ TEST_CASE("jali stream without --phonemes: frame agreement against the look-ahea
 }
 
 TEST_CASE("jali stream without --phonemes: --realtime gives the same CSV as as-fast-as-possible", "[stream][recognizer]") {
-  const auto dir = jali::test::temp_dir("stream-recognizer-rt");
+  const jali::test::ScratchDir scratch("stream-recognizer-rt");
+  const auto& dir = scratch.path();
   const std::string base = jali::test::corpus("espeak_bilabial");
   const auto fast = dir / "fast.csv", paced = dir / "paced.csv";
   REQUIRE(run_jali("stream " + base + ".wav --latency 40 --csv " + fast.string()).exit_code == 0);
   const auto r = run_jali("stream " + base + ".wav --latency 40 --realtime --csv " + paced.string());
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
-  const std::string a = jali::test::slurp(fast);
+  const std::string a = jali::test::read_file(fast);
   CHECK(a.size() > 1000);
-  CHECK(a == jali::test::slurp(paced));
+  CHECK(a == jali::test::read_file(paced));
   std::filesystem::remove_all(dir);
 }
 
@@ -254,7 +257,8 @@ TEST_CASE("jali stream: mixing recognized and given phonemes is refused with a c
 }
 
 TEST_CASE("jali stream: several AUDIO without --phonemes, each with its own recognizer", "[stream][recognizer]") {
-  const auto dir = jali::test::temp_dir("stream-recognizer-multi");
+  const jali::test::ScratchDir scratch("stream-recognizer-multi");
+  const auto& dir = scratch.path();
   const std::string a = jali::test::corpus("espeak_bilabial"), b = jali::test::corpus("flite_slt_fricative");
   const auto both = dir / "both.csv", ev = dir / "ev.jsonl", single = dir / "single.csv";
   const auto r = run_jali("stream " + a + ".wav " + b + ".wav --csv " + both.string() + " --phonemes-out " + ev.string());
@@ -264,7 +268,7 @@ TEST_CASE("jali stream: several AUDIO without --phonemes, each with its own reco
   CHECK(r.err.find("recognizer: " + b + ".wav") != std::string::npos);
   // Stream 1 alone gives the same frames as in company: its recognizer is its own.
   REQUIRE(run_jali("stream " + b + ".wav --csv " + single.string()).exit_code == 0);
-  CHECK(jali::test::slurp(dir / "both.s1.csv") == jali::test::slurp(single));
+  CHECK(jali::test::read_file(dir / "both.s1.csv") == jali::test::read_file(single));
   CHECK(std::filesystem::exists(dir / "ev.s0.jsonl"));
   CHECK(std::filesystem::exists(dir / "ev.s1.jsonl"));
   std::filesystem::remove_all(dir);

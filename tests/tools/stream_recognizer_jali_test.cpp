@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "support/corpus_readers.h"
 #include "tools/cli_support.h"
 
 using jali::test::run_jali;
@@ -48,7 +49,7 @@ void check_louder_part(const std::string& wav, double split, const std::filesyst
     const auto csv = dir / "out.csv";
     const auto r = run_jali("stream '" + wav + "'" + latency + " --csv '" + csv.string() + "'");
     REQUIRE(r.exit_code == 0);
-    const auto [quiet, loud] = halves(jali::test::slurp(csv), split);
+    const auto [quiet, loud] = halves(jali::test::read_file(csv), split);
     std::printf("%s%s: quiet JA %.3f LI %.3f, loud JA %.3f LI %.3f\n",
                 std::filesystem::path(wav).filename().c_str(), latency, quiet.ja, quiet.li, loud.ja, loud.li);
     REQUIRE(quiet.frames > 100);
@@ -62,9 +63,10 @@ void check_louder_part(const std::string& wav, double split, const std::filesyst
 
 TEST_CASE("jali stream, recognized phonemes: JA/LI higher over the loud half of quiet_then_loud",
           "[stream][recognizer][jali]") {
-  const auto dir = jali::test::temp_dir("stream-rec-jali");
+  const jali::test::ScratchDir scratch("stream-rec-jali");
+  const auto& dir = scratch.path();
   // The quiet utterance is the file's first 93228 samples at 22.05 kHz (its README).
-  check_louder_part(std::string(JALI_TEST_DATA) + "/jali_quiet_loud/quiet_then_loud.wav", 4.228027, dir);
+  check_louder_part(jali::test::test_data("jali_quiet_loud/quiet_then_loud.wav"), 4.228027, dir);
   std::filesystem::remove_all(dir);
 }
 
@@ -72,26 +74,23 @@ TEST_CASE(
     "jali stream, recognized phonemes: JA/LI follow loudness alone (an utterance at -20 dB, then at full "
     "level)",
     "[stream][recognizer][jali]") {
-  const auto dir = jali::test::temp_dir("stream-rec-jali-level");
-  SF_INFO in_info{};
-  SNDFILE* in = sf_open(jali::test::corpus("human_librivox_0880.wav").c_str(), SFM_READ, &in_info);
-  REQUIRE(in != nullptr);
-  REQUIRE(in_info.channels == 1);
-  std::vector<float> speech(static_cast<std::size_t>(in_info.frames));
-  sf_read_float(in, speech.data(), in_info.frames);
-  sf_close(in);
+  const jali::test::ScratchDir scratch("stream-rec-jali-level");
+  const auto& dir = scratch.path();
+  const auto audio = jali::test::read_corpus_wav("human_librivox_0880");
+  REQUIRE(audio.channels == 1);
+  const std::vector<float>& speech = audio.samples;
 
   // 0.5 s silence, the utterance at 0.1 x, 0.5 s silence | the utterance at full level, 0.5 s.
-  const std::size_t pad = static_cast<std::size_t>(in_info.samplerate / 2);
+  const std::size_t pad = static_cast<std::size_t>(audio.sample_rate / 2);
   std::vector<float> x(pad, 0.0f);
   for (float v : speech) x.push_back(0.1f * v);
   x.insert(x.end(), pad, 0.0f);
-  const double split = static_cast<double>(x.size()) / in_info.samplerate;
+  const double split = static_cast<double>(x.size()) / audio.sample_rate;
   x.insert(x.end(), speech.begin(), speech.end());
   x.insert(x.end(), pad, 0.0f);
   const auto wav = dir / "quiet_then_loud_level.wav";
   SF_INFO out_info{};
-  out_info.samplerate = in_info.samplerate;
+  out_info.samplerate = audio.sample_rate;
   out_info.channels = 1;
   out_info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
   SNDFILE* out = sf_open(wav.c_str(), SFM_WRITE, &out_info);
@@ -105,12 +104,13 @@ TEST_CASE(
 
 TEST_CASE("jali stream --phonemes-out keeps 'stress unknown': rendered from the file, JA/LI still follow the voice",
           "[stream][recognizer][jali][phonemes-out]") {
-  const auto dir = jali::test::temp_dir("stream-rec-jali-file");
-  const std::string wav = std::string(JALI_TEST_DATA) + "/jali_quiet_loud/quiet_then_loud.wav";
+  const jali::test::ScratchDir scratch("stream-rec-jali-file");
+  const auto& dir = scratch.path();
+  const std::string wav = jali::test::test_data("jali_quiet_loud/quiet_then_loud.wav");
   const auto events = dir / "events.jsonl", live = dir / "live.csv", again = dir / "again.csv";
   const auto r1 = run_jali("stream '" + wav + "' --csv '" + live.string() + "' --phonemes-out '" + events.string() + "'");
   REQUIRE(r1.exit_code == 0);
-  const std::string lines = jali::test::slurp(events);
+  const std::string lines = jali::test::read_file(events);
   CHECK(lines.find("\"stress_known\":false") != std::string::npos);
   // The file read back as the phoneme source of an offline render: JA/LI rise with the voice as
   // they do with the recognizer itself (a file that said nothing of stress gave flat JA/LI).
@@ -118,10 +118,9 @@ TEST_CASE("jali stream --phonemes-out keeps 'stress unknown': rendered from the 
                            again.string() + "'");
   INFO(r2.err);
   REQUIRE(r2.exit_code == 0);
-  const auto [quiet, loud] = halves(jali::test::slurp(again), 4.228027);
+  const auto [quiet, loud] = halves(jali::test::read_file(again), 4.228027);
   std::printf("quiet_then_loud.wav, recognized events read back: quiet JA %.3f LI %.3f, loud JA %.3f LI %.3f\n",
               quiet.ja, quiet.li, loud.ja, loud.li);
   CHECK(loud.ja - quiet.ja >= 0.1);
   CHECK(loud.li - quiet.li >= 0.1);
-  std::filesystem::remove_all(dir);
 }

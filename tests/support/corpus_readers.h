@@ -1,7 +1,8 @@
 #pragma once
 // Test-only readers for the dev corpus (tests/data/corpus, see its README): WAV via
 // libsndfile, Praat reference tables (*.praat.tsv) and the synthesizers' own segmentation
-// (*.native.tsv). Not a product parser: it fails the test on anything unexpected.
+// (*.native.tsv), for suites that check the product's readers or must not depend on them. Not a
+// product parser: it fails the test on anything unexpected.
 #include <sndfile.h>
 
 #include <cmath>
@@ -10,6 +11,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "support/test_data.h"
 
 namespace jali::test {
 
@@ -37,6 +40,9 @@ inline TestAudio read_wav(const std::string& path) {
   }
   return a;
 }
+
+// The audio of corpus utterance `name` (corpus/<name>.wav), as read_wav reads it.
+inline TestAudio read_corpus_wav(const std::string& name) { return read_wav(corpus(name + ".wav")); }
 
 struct PraatRow {
   double t = 0.0;

@@ -1,0 +1,44 @@
+#pragma once
+// Runs the built `jali` binary (JALI_BINARY: only the tools suite has it) as a user would, from
+// a shell, and captures what it printed and its exit code.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "support/files.h"
+
+namespace jali::test {
+
+struct CommandResult {
+  int exit_code = -1;  // -1: killed by a signal
+  std::string out;     // stdout (and stderr, with Stderr::WithStdout)
+  std::string err;     // stderr
+};
+
+enum class Stderr { Apart, WithStdout };
+
+// Runs `jali <args>` (args quoted as a shell needs them; a redirection of stdin in them wins over
+// the default /dev/null) and captures stdout and stderr, in files of its own.
+inline CommandResult run_jali(const std::string& args, Stderr stderr_to = Stderr::Apart) {
+  static int counter = 0;
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string tag = std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  const auto out = dir / ("jali-cli-" + tag + ".out");
+  const auto err = dir / ("jali-cli-" + tag + ".err");
+  const std::string streams = stderr_to == Stderr::WithStdout ? " >" + out.string() + " 2>&1"
+                                                               : " >" + out.string() + " 2>" + err.string();
+  const std::string cmd = std::string(JALI_BINARY) + " </dev/null " + args + streams;
+  const int status = std::system(cmd.c_str());
+  CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_file(out);
+  r.err = read_file(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return r;
+}
+
+}  // namespace jali::test
