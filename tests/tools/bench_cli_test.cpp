@@ -1,5 +1,6 @@
 // `jali bench`: the CI smoke run (--seconds 2 --json: schema and sane numbers, no timing
-// thresholds), --compare, --sweep-latency, bad input; and the bench's histogram.
+// thresholds), --compare, --sweep-latency, bad input. The report's comparison:
+// tests/bench/bench_report_test.cpp; its histogram: tests/rt/latency_histogram_test.cpp.
 #include <catch2/catch.hpp>
 
 #include <nlohmann/json.hpp>
@@ -9,8 +10,6 @@
 #include <set>
 #include <thread>
 
-#include "tools/bench/bench_report.h"
-#include "coarticulation/vocabulary/input_error.h"
 #include "runtime/rt/huge_page_heap.h"
 #include "support/scoped_env.h"
 #include "tools/cli_support.h"
@@ -264,31 +263,6 @@ TEST_CASE("bench: --cpu-latency -1 runs without a CPU latency request and says s
   CHECK(j["scheduling"].get<std::string>().find("CPU latency QoS not requested") != std::string::npos);
   CHECK(j["idle_halts"].get<std::int64_t>() >= -1);  // idle CPUs may halt now: counted, not bounded
   CHECK(j["frames"].get<std::uint64_t>() > 0);
-}
-
-TEST_CASE("bench: --compare ratios and verdicts") {
-  const json base = {{"streams", 1}, {"workers", 1}, {"compute_us", {{"p50", 10.0}, {"p99", 20.0}}},
-                     {"latency_ms", {{"p99", 0.5}}}, {"realtime_factor", 100.0}};
-  const json cur = {{"streams", 2}, {"workers", 1}, {"compute_us", {{"p50", 5.0}, {"p99", 40.0}}},
-                    {"latency_ms", {{"p99", 0.5}}}, {"realtime_factor", 200.0}};
-  const std::string out = jali::bench::format_compare(cur, base);
-  CHECK(out.find("x0.500  better") != std::string::npos);   // compute p50 halved
-  CHECK(out.find("x2.000  worse") != std::string::npos);    // compute p99 doubled
-  CHECK(out.find("x1.000  same") != std::string::npos);     // latency p99
-  CHECK(out.find("x2.000  better") != std::string::npos);   // realtime factor doubled
-  CHECK(out.find("streams differ") != std::string::npos);
-  CHECK(out.find("compute_us.p999") != std::string::npos);  // missing: listed
-  CHECK(out.find("note: settings") == std::string::npos);   // neither has settings
-  // Settings that differ are noted (a trace file's name is not a setting of the run).
-  json cur_set = cur, base_set = base;
-  cur_set["settings"] = {{"stagger", "frame"}, {"latency_ms", 40.0}, {"trace", "a.csv"}, {"mode", "realtime"}};
-  base_set["settings"] = {{"stagger", "block"}, {"latency_ms", 40.0}, {"trace", "b.csv"}};
-  const std::string noted = jali::bench::format_compare(cur_set, base_set);
-  CHECK(noted.find("note: settings.stagger differ (\"frame\" vs \"block\" in the baseline)") != std::string::npos);
-  CHECK(noted.find("settings.latency_ms") == std::string::npos);
-  CHECK(noted.find("settings.trace") == std::string::npos);
-  CHECK(noted.find("settings.mode") == std::string::npos);  // not in the baseline: nothing to compare
-  CHECK_THROWS_AS(jali::bench::format_compare(cur, json::array()), jali::InputError);
 }
 
 TEST_CASE("bench: --find-capacity with --capacity-trials runs every trial of a count and reports the search",
