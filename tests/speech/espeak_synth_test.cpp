@@ -1,8 +1,10 @@
 // espeak-ng synthesis with phoneme timing (runtime/speech/espeak_synth.h), checked against the
 // dev corpus utterance made with the same library and settings (tests/data/corpus/README.md).
+#define CATCH_CONFIG_EXTERNAL_INTERFACES  // a listener (FirstSynthesis) outside catch_main.cpp
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,12 +36,40 @@ void check_contiguous(const SynthesizedSpeech& s) {
   CHECK(s.speech.phonemes.back().end.seconds ==
         Approx(static_cast<double>(s.samples.size()) / s.sample_rate).margin(1e-12));
 }
+
+// espeak-ng's wave generator keeps state that nothing resets (docs/tts.md): only the first
+// synthesis of a process matches the corpus WAV, which a fresh espeak-ng made. So when the corpus
+// test is to run, its synthesis is made before any test case, whatever order they run in.
+constexpr const char* kCorpusTest = "synth: the corpus sentence, sample for sample, with espeak-ng's phonemes and words";
+// The corpus tool gave espeak-ng the line with its newline, rate 175, pitch 50, range 50,
+// amplitude 100, word gap 0: our defaults.
+constexpr const char* kCorpusLine = "Bob bought my mom a pumpkin pie.\n";
+
+std::optional<SynthesizedSpeech>& first_synthesis() {
+  static std::optional<SynthesizedSpeech> s;
+  return s;
+}
+
+struct FirstSynthesis : Catch::TestEventListenerBase {
+  using TestEventListenerBase::TestEventListenerBase;
+  void testRunStarting(const Catch::TestRunInfo&) override {
+    for (const auto& t : Catch::filterTests(Catch::getAllTestCasesSorted(*m_config), m_config->testSpec(), *m_config))
+      if (t.name == kCorpusTest) {
+        try {
+          first_synthesis() = synthesize(kCorpusLine);
+        } catch (...) {
+          // The test synthesizes again and reports the error.
+        }
+        return;
+      }
+  }
+};
+CATCH_REGISTER_LISTENER(FirstSynthesis)
+
 }  // namespace
 
-TEST_CASE("synth: the corpus sentence, sample for sample, with espeak-ng's phonemes and words") {
-  // The corpus tool gave espeak-ng the line with its newline, rate 175, pitch 50, range 50,
-  // amplitude 100, word gap 0: our defaults.
-  const auto s = synthesize("Bob bought my mom a pumpkin pie.\n");
+TEST_CASE(kCorpusTest) {
+  const auto s = first_synthesis() ? *first_synthesis() : synthesize(kCorpusLine);
   const AudioClip wav = jali::test::corpus_clip("espeak_bilabial");
   CHECK(s.sample_rate == 22050);
   REQUIRE(s.samples.size() == wav.samples.size());
