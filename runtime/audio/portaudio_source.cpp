@@ -50,7 +50,8 @@ struct PortAudioSource::Session {
 
 PortAudioSource::PortAudioSource(const DeviceInfo& device, const CaptureConfig& config)
     : session_(std::make_unique<Session>(config.client_name)) {
-  // Re-find the device in this session: same host API and name, preferring the same index.
+  // Re-find the device now (indices can change between initialisations): same host API and
+  // name, preferring the same index.
   PaDeviceIndex id = paNoDevice;
   const PaDeviceIndex count = Pa_GetDeviceCount();
   for (PaDeviceIndex i = 0; i < count; ++i) {
