@@ -1,12 +1,12 @@
 // Fuzz target: phoneme events as JSON lines (runtime/formats/phoneme_events_jsonl.h), from raw
 // bytes through the text decoder as `--phonemes FILE` reads them. Any input either gives
 // contiguous speech with finite times or throws jali::InputError naming the file.
-#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <string_view>
 
+#include "contiguous_speech.h"
 #include "coarticulation/vocabulary/input_error.h"
 #include "runtime/formats/phoneme_events_jsonl.h"
 #include "runtime/formats/text_decoding.h"
@@ -16,12 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const jali::AlignedSpeech s =
         jali::parse_phoneme_events_jsonl(jali::decode_text(bytes, "fuzz.jsonl").utf8, "fuzz.jsonl");
-    double t = s.phonemes.empty() ? 0.0 : s.phonemes.front().start.seconds;
-    for (const jali::PhonemeEvent& e : s.phonemes) {
-      if (!std::isfinite(e.start.seconds) || !std::isfinite(e.end.seconds)) std::abort();
-      if (!(e.end.seconds > e.start.seconds) || std::abs(e.start.seconds - t) > 1e-9) std::abort();
-      t = e.end.seconds;
-    }
+    require_contiguous(s);
   } catch (const jali::InputError& e) {
     if (std::string_view(e.what()).substr(0, 10) != "fuzz.jsonl") std::abort();
   }

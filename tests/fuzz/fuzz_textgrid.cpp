@@ -1,12 +1,12 @@
 // Fuzz target: Praat TextGrids (runtime/formats/textgrid_reader.h), from raw bytes through the
 // text decoder (UTF-8, UTF-16 with or without BOM) as `--phonemes FILE` reads them. Any input
 // either gives contiguous speech with finite times or throws jali::InputError naming the file.
-#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <string_view>
 
+#include "contiguous_speech.h"
 #include "coarticulation/vocabulary/input_error.h"
 #include "runtime/formats/text_decoding.h"
 #include "runtime/formats/textgrid_reader.h"
@@ -16,12 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const jali::AlignedSpeech s =
         jali::parse_textgrid(jali::decode_text(bytes, "fuzz.TextGrid").utf8, "fuzz.TextGrid");
-    double t = s.phonemes.empty() ? 0.0 : s.phonemes.front().start.seconds;
-    for (const jali::PhonemeEvent& e : s.phonemes) {
-      if (!std::isfinite(e.start.seconds) || !std::isfinite(e.end.seconds)) std::abort();
-      if (!(e.end.seconds > e.start.seconds) || std::abs(e.start.seconds - t) > 1e-9) std::abort();
-      t = e.end.seconds;
-    }
+    require_contiguous(s);
   } catch (const jali::InputError& e) {
     if (std::string_view(e.what()).substr(0, 13) != "fuzz.TextGrid") std::abort();
   }

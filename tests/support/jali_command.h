@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -39,6 +40,20 @@ inline CommandResult run_jali(const std::string& args, Stderr stderr_to = Stderr
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
+}
+
+// A path in single quotes, for a command line (paths with spaces).
+inline std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+// What a shell command prints on stdout (popen); empty when it cannot run.
+inline std::string shell_output(const std::string& cmd) {
+  std::string out;
+  if (FILE* p = ::popen(cmd.c_str(), "r")) {
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+    ::pclose(p);
+  }
+  return out;
 }
 
 }  // namespace jali::test

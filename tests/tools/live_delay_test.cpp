@@ -56,6 +56,8 @@
 using namespace jali;
 namespace fs = std::filesystem;
 
+using jali::test::shell_output;
+
 namespace {
 
 constexpr double kGap = 0.8;      // silence between files (s)
@@ -334,16 +336,6 @@ Summary summarize(const Outcome& o, int kind) {
           quantile(presented, 0.9),
           quantile(transport, 0.5),
           quantile(transport, 0.9)};
-}
-
-std::string shell_output(const std::string& cmd) {
-  std::string out;
-  if (FILE* p = ::popen(cmd.c_str(), "r")) {
-    char buf[512];
-    while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
-    ::pclose(p);
-  }
-  return out;
 }
 
 bool has_ports(const std::string& client) {

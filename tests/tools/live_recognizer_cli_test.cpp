@@ -25,17 +25,9 @@ using jali::test::run_jali;
 namespace nt = jali::test;
 using namespace std::chrono_literals;
 
-namespace {
+using jali::test::shell_output;
 
-std::string shell_output(const std::string& cmd) {
-  std::string out;
-  if (FILE* p = ::popen(cmd.c_str(), "r")) {
-    char buf[512];
-    while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
-    ::pclose(p);
-  }
-  return out;
-}
+namespace {
 
 // JACK port names of `client` (one per line of jack_lsp).
 std::vector<std::string> ports_of(const std::string& client) {

@@ -10,12 +10,12 @@
 #include "tools/cli_support.h"
 
 using jali::test::corpus;
+using jali::test::quoted;
 using jali::test::run_jali;
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 
 // festival_kal_bilabial: "Bob bought my mom a pumpkin pie." (11 bilabials in the TextGrid).
 const std::string kBilabialFile = "festival_kal_bilabial";

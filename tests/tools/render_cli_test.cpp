@@ -9,18 +9,9 @@
 #include "tools/cli_support.h"
 
 using jali::test::corpus;
+using jali::test::quoted;
 using jali::test::run_jali;
 namespace fs = std::filesystem;
-
-namespace {
-
-const char* kUtterances[] = {"espeak_bilabial",       "espeak_loud_emphatic", "festival_kal_bilabial",
-                             "festival_slt_question", "flite_slt_fricative",  "human_alsa_front_left",
-                             "human_librivox_0880"};
-
-std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
-
-}  // namespace
 
 TEST_CASE("Appendix A.1 golden: 'what' renders to exactly the walkthrough's articulations", "[render][golden]") {
   const jali::test::ScratchDir scratch("golden");
@@ -59,7 +50,7 @@ TEST_CASE("constraint audit over every dev-corpus utterance: bilabials and labio
   std::printf("\nconstraint audit (jali render --audit), held/checked per utterance:\n");
   std::printf("%-24s %12s %12s %12s\n", "utterance", "bilabial", "labiodental", "sibilant");
   const std::regex row(R"(audit\s+constraint (\d):.*?(\d+) / (\d+))");
-  for (const char* u : kUtterances) {
+  for (const std::string& u : jali::test::corpus_names()) {
     const std::string base = corpus(u);
     const auto r = run_jali("render " + base + ".wav --phonemes " + base + ".TextGrid --audit");
     INFO(u << "\n" << r.err << r.out);

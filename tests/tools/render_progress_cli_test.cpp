@@ -21,16 +21,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* kUtterances[] = {"espeak_bilabial",       "espeak_loud_emphatic", "festival_kal_bilabial",
-                             "festival_slt_question", "flite_slt_fricative",  "human_alsa_front_left",
-                             "human_librivox_0880"};
-
 // The corpus at 16 kHz, `rounds` times in a row, and its transcript.
 void write_long_take(const fs::path& wav, const fs::path& txt, int rounds) {
   std::vector<float> all;
   std::string text;
   for (int r = 0; r < rounds; ++r)
-    for (const char* u : kUtterances) {
+    for (const std::string& u : jali::test::corpus_names()) {
       const jali::AudioClip clip = jali::test::corpus_clip(u);
       jali::StreamingResampler resampler(clip.sample_rate, 16000);
       resampler.process(clip.samples, all);

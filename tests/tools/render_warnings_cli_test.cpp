@@ -11,16 +11,11 @@
 #include "tools/cli_support.h"
 
 using jali::test::corpus;
+using jali::test::quoted;
 using jali::test::run_jali;
 namespace fs = std::filesystem;
 
 namespace {
-
-const char* kUtterances[] = {"espeak_bilabial",       "espeak_loud_emphatic", "festival_kal_bilabial",
-                             "festival_slt_question", "flite_slt_fricative",  "human_alsa_front_left",
-                             "human_librivox_0880"};
-
-std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 
 long warning_lines(const std::string& err) {
   long n = 0;
@@ -50,7 +45,7 @@ void write_repeated(const fs::path& out, const std::string& wav, int times) {
 
 TEST_CASE("render warnings: none for phonemes and transcripts that belong to the audio",
           "[render][warnings]") {
-  for (const char* u : kUtterances) {
+  for (const std::string& u : jali::test::corpus_names()) {
     const std::string base = corpus(u);
     const auto tg = run_jali("render " + base + ".wav --phonemes " + base + ".TextGrid -o /dev/null");
     INFO(u << " TextGrid: " << tg.err);
