@@ -13,7 +13,7 @@ namespace jali::audio {
 class PortAudioSource final : public AudioSource {
  public:
   // Initialises PortAudio (reference-counted by PortAudio), re-finds `device` by host API and
-  // name (indices can change between sessions), checks the format and opens the stream.
+  // name (indices can change from one run to the next), checks the format and opens the stream.
   // Throws DeviceError with PortAudio's reason. Not started.
   PortAudioSource(const DeviceInfo& device, const CaptureConfig& config);
   ~PortAudioSource() override;

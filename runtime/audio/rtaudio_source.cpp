@@ -42,7 +42,7 @@ RtAudioSource::RtAudioSource(const DeviceInfo& device, const CaptureConfig& conf
   try {
     audio_ = std::make_unique<RtAudio>(api);
     audio_->showWarnings(false);
-    // Re-find the device by name within its API (ids can change between sessions).
+    // Re-find the device by name within its API (ids can change from one run to the next).
     const unsigned count = audio_->getDeviceCount();
     int id = -1;
     RtAudio::DeviceInfo info;
